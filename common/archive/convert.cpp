@@ -1,0 +1,76 @@
+#include "archive/convert.h"
+
+#include <string>
+
+namespace dtgrasp::archive {
+
+void ToProto(const Eigen::Vector3d& v, Vector3* out) {
+  out->set_x(v.x());
+  out->set_y(v.y());
+  out->set_z(v.z());
+}
+
+Eigen::Vector3d FromProto(const Vector3& v) { return {v.x(), v.y(), v.z()}; }
+
+MeshSummary ToProto(const geometry::MeshSummary& s) {
+  MeshSummary out;
+  out.set_source(s.source);
+  out.set_file_units(std::string(geometry::ToString(s.unit)));
+  out.set_vertex_count(static_cast<std::uint32_t>(s.vertices));
+  out.set_triangle_count(static_cast<std::uint32_t>(s.triangles));
+  ToProto(s.bounds.min(), out.mutable_bounds_min());
+  ToProto(s.bounds.max(), out.mutable_bounds_max());
+  ToProto(s.bounds.sizes(), out.mutable_size());
+  out.set_volume(s.mass.volume);
+  out.set_surface_area(s.mass.area);
+  ToProto(s.mass.p_OCm, out.mutable_center_of_mass());
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) out.add_inertia_unit_density(s.mass.I_Cm_unit(r, c));
+  out.set_max_radius(s.mass.max_radius);
+  out.set_mass_model(s.mass.model == geometry::MassProperties::Model::kSolid ? "solid" : "shell");
+  out.set_watertight(s.topology.Watertight());
+  out.set_boundary_edges(static_cast<std::uint32_t>(s.topology.boundary_edges));
+  out.set_non_manifold_edges(static_cast<std::uint32_t>(s.topology.non_manifold_edges));
+  out.set_misoriented_edges(static_cast<std::uint32_t>(s.topology.misoriented_edges));
+  out.set_components(static_cast<std::uint32_t>(s.topology.components));
+  out.set_welded_vertices(static_cast<std::uint32_t>(s.load.clean.vertices_welded));
+  out.set_degenerate_triangles_dropped(static_cast<std::uint32_t>(s.load.clean.degenerate_dropped));
+  out.set_skipped_primitives(static_cast<std::uint32_t>(s.load.skipped_primitives));
+  for (const auto& w : s.warnings) out.add_warnings(w);
+  return out;
+}
+
+void ToProto(const geometry::TriangleMesh& mesh, Mesh* out) {
+  out->Clear();
+  out->mutable_vertices()->Reserve(static_cast<int>(3 * mesh.vertices.size()));
+  for (const auto& v : mesh.vertices) {
+    out->add_vertices(v.x());
+    out->add_vertices(v.y());
+    out->add_vertices(v.z());
+  }
+  out->mutable_triangles()->Reserve(static_cast<int>(3 * mesh.triangles.size()));
+  for (const auto& t : mesh.triangles)
+    for (std::uint32_t i : t) out->add_triangles(i);
+}
+
+geometry::TriangleMesh FromProto(const Mesh& m) {
+  if (m.vertices_size() % 3 != 0) {
+    throw geometry::MeshError("archive mesh: " + std::to_string(m.vertices_size()) +
+                              " vertex coordinates is not a multiple of 3");
+  }
+  if (m.triangles_size() % 3 != 0) {
+    throw geometry::MeshError("archive mesh: " + std::to_string(m.triangles_size()) +
+                              " triangle indices is not a multiple of 3");
+  }
+  geometry::TriangleMesh mesh;
+  mesh.vertices.reserve(m.vertices_size() / 3);
+  for (int i = 0; i < m.vertices_size(); i += 3)
+    mesh.vertices.emplace_back(m.vertices(i), m.vertices(i + 1), m.vertices(i + 2));
+  mesh.triangles.reserve(m.triangles_size() / 3);
+  for (int i = 0; i < m.triangles_size(); i += 3)
+    mesh.triangles.push_back({m.triangles(i), m.triangles(i + 1), m.triangles(i + 2)});
+  mesh.Validate("archive mesh");
+  return mesh;
+}
+
+}  // namespace dtgrasp::archive

@@ -1,0 +1,23 @@
+#pragma once
+// Conversions between dtgrasp's C++ types and the archive schema (idl/archive.proto).
+
+#include <Eigen/Core>
+
+#include "archive.pb.h"
+#include "geometry/summary.h"
+#include "geometry/triangle_mesh.h"
+
+namespace dtgrasp::archive {
+
+void ToProto(const Eigen::Vector3d& v, Vector3* out);
+Eigen::Vector3d FromProto(const Vector3& v);
+
+/// The summary `dtgrasp inspect --json` prints.
+MeshSummary ToProto(const geometry::MeshSummary& summary);
+
+void ToProto(const geometry::TriangleMesh& mesh, Mesh* out);
+/// Throws geometry::MeshError for a malformed message (counts not multiples of 3,
+/// indices out of range, non-finite coordinates).
+geometry::TriangleMesh FromProto(const Mesh& mesh);
+
+}  // namespace dtgrasp::archive

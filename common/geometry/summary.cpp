@@ -1,0 +1,68 @@
+#include "geometry/summary.h"
+
+#include <iomanip>
+#include <sstream>
+
+namespace dtgrasp::geometry {
+
+namespace {
+
+std::string Metres(double v) {
+  std::ostringstream s;
+  s << std::setprecision(4) << v << " m";
+  return s.str();
+}
+
+}  // namespace
+
+MeshSummary Summarize(const LoadedMesh& loaded, const std::string& source, LengthUnit unit) {
+  MeshSummary s;
+  s.source = source;
+  s.unit = unit;
+  s.vertices = loaded.mesh.vertices.size();
+  s.triangles = loaded.mesh.triangles.size();
+  s.bounds = loaded.mesh.Bounds();
+  s.topology = AnalyzeTopology(loaded.mesh);
+  s.mass = ComputeMassProperties(loaded.mesh, s.topology);
+  s.load = loaded.report;
+
+  const double largest = s.bounds.sizes().maxCoeff();
+  if (largest > kPlausibleMaxSize) {
+    std::ostringstream w;
+    w << "the object is " << Metres(largest) << " across, too large for a hand";
+    if (unit == LengthUnit::kMetre) {
+      w << "; if the file is in millimetres use --units mm (it would be " << Metres(largest * 1e-3)
+        << "), in centimetres --units cm";
+    }
+    s.warnings.push_back(w.str());
+  } else if (largest < kPlausibleMinSize) {
+    std::ostringstream w;
+    w << "the object is only " << Metres(largest) << " across, too small for a hand";
+    if (unit != LengthUnit::kMetre) w << "; if the file is in metres use --units m";
+    s.warnings.push_back(w.str());
+  }
+  if (!s.topology.Watertight()) {
+    std::ostringstream w;
+    w << "the mesh is not closed (" << s.topology.boundary_edges << " boundary edges, "
+      << s.topology.non_manifold_edges << " non-manifold edges): mass properties are those of a thin shell";
+    s.warnings.push_back(w.str());
+  } else if (!s.topology.ConsistentlyOriented()) {
+    std::ostringstream w;
+    w << "the triangles are not consistently oriented (" << s.topology.misoriented_edges
+      << " edges): mass properties are those of a thin shell";
+    s.warnings.push_back(w.str());
+  }
+  if (s.mass.inverted) s.warnings.push_back("the triangles face inward (the winding is flipped); normals are reversed");
+  if (s.topology.components > 1) {
+    s.warnings.push_back("the mesh has " + std::to_string(s.topology.components) + " separate components");
+  }
+  if (s.load.clean.degenerate_dropped > 0) {
+    s.warnings.push_back("dropped " + std::to_string(s.load.clean.degenerate_dropped) + " degenerate triangles");
+  }
+  if (s.load.skipped_primitives > 0) {
+    s.warnings.push_back("ignored " + std::to_string(s.load.skipped_primitives) + " points or lines");
+  }
+  return s;
+}
+
+}  // namespace dtgrasp::geometry

@@ -1,0 +1,26 @@
+# Interface definitions: the DDS wire types (IDL -> C by Cyclone's idlc) and the on-disk
+# format (protobuf -> C++ by protoc). Each is compiled once, here, into one library.
+
+# --- DDS types: dtgrasp_idl (dtgrasp::idl) ------------------------------------------------
+# idlc_generate makes an INTERFACE library whose *sources* are the generated dtgrasp.c:
+# every target linking it, directly or through another library, would compile its own
+# copy of the type descriptors. So the generation target gets a private name and
+# dtgrasp_idl is a static library that compiles the generated C exactly once (as C:
+# it cannot be compiled as C++). Consumers include "dtgrasp.h".
+idlc_generate(TARGET dtgrasp_idl_generated FILES dtgrasp.idl
+  WARNINGS no-implicit-extensibility)
+get_target_property(dtgrasp_idl_sources dtgrasp_idl_generated INTERFACE_SOURCES)
+add_library(dtgrasp_idl STATIC ${dtgrasp_idl_sources})
+add_library(dtgrasp::idl ALIAS dtgrasp_idl)
+add_dependencies(dtgrasp_idl dtgrasp_idl_generated_generate)
+target_include_directories(dtgrasp_idl PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(dtgrasp_idl PUBLIC CycloneDDS::ddsc)
+
+# --- on-disk format: dtgrasp_archive_proto (dtgrasp::archive_proto) -----------------------
+# Consumers include "archive.pb.h"; namespace dtgrasp::archive.
+add_library(dtgrasp_archive_proto STATIC archive.proto)
+add_library(dtgrasp::archive_proto ALIAS dtgrasp_archive_proto)
+protobuf_generate(TARGET dtgrasp_archive_proto LANGUAGE cpp)
+# SYSTEM: protoc's generated code is not ours to keep clean under our warning flags.
+target_include_directories(dtgrasp_archive_proto SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(dtgrasp_archive_proto PUBLIC protobuf::libprotobuf)

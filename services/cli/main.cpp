@@ -1,0 +1,27 @@
+// dtgrasp — the command-line front end: one binary, one subcommand per task.
+// Errors: one line on stderr ("dtgrasp: error: ..."), exit code 1; usage errors exit 2.
+
+#include <exception>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"dtgrasp — grasp planning via decomposition trees", "dtgrasp"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "dtgrasp 0.1.0");
+  dtgrasp::cli::RegisterInspect(app);
+  dtgrasp::cli::RegisterMakeObject(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  } catch (const std::exception& e) {
+    std::cerr << "dtgrasp: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

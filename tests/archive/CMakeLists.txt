@@ -1,0 +1,1 @@
+dtgrasp_add_test(NAME archive_test SOURCES archive_test.cpp LIBS dtgrasp::archive)

@@ -1,0 +1,91 @@
+// The dtgrasp binary as a user runs it: exit codes, one-line errors, outputs.
+
+#include <algorithm>
+
+#include <gtest/gtest.h>
+
+#include "fixture/fixture.h"
+#include "fixture/run.h"
+#include "geometry/mesh_io.h"
+#include "geometry/topology.h"
+#include "objects/procedural.h"
+
+namespace dtgrasp {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::Quote;
+using testing::RunCommand;
+using testing::TempDir;
+
+const std::string kCli = DTGRASP_CLI;
+
+std::size_t Lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
+
+TEST(CliTest, HelpOnEverySubcommand) {
+  const auto top = RunCommand(kCli + " --help");
+  EXPECT_EQ(top.exit_code, 0);
+  for (const char* sub : {"inspect", "make-object"}) {
+    EXPECT_NE(top.out.find(sub), std::string::npos) << sub;
+    const auto r = RunCommand(kCli + " " + sub + " --help");
+    EXPECT_EQ(r.exit_code, 0) << sub;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << ": " << r.out;
+  }
+  EXPECT_EQ(RunCommand(kCli).exit_code, 2);  // no subcommand: usage error
+  EXPECT_EQ(RunCommand(kCli + " frobnicate").exit_code, 2);
+  EXPECT_EQ(RunCommand(kCli + " inspect x.stl --units furlong").exit_code, 2);
+}
+
+TEST(CliTest, MakeObjectWritesEveryObjectAndInspectReadsIt) {
+  TempDir dir;
+  const auto list = RunCommand(kCli + " make-object --list");
+  ASSERT_EQ(list.exit_code, 0);
+  EXPECT_EQ(Lines(list.out), objects::ObjectNames().size());
+  for (const std::string& name : objects::ObjectNames()) {
+    const fs::path file = dir / (name + ".stl");
+    const auto made = RunCommand(kCli + " make-object " + name + " -o " + Quote(file.string()));
+    ASSERT_EQ(made.exit_code, 0) << made.err;
+    const auto inspected = RunCommand(kCli + " inspect " + Quote(file.string()));
+    ASSERT_EQ(inspected.exit_code, 0) << inspected.err;
+    EXPECT_NE(inspected.out.find("watertight    yes"), std::string::npos) << name << "\n" << inspected.out;
+    EXPECT_EQ(inspected.out.find("warning"), std::string::npos) << name << "\n" << inspected.out;
+  }
+}
+
+TEST(CliTest, InspectWarnsWhenAMillimetreFileIsReadAsMetres) {
+  TempDir dir;
+  geometry::TriangleMesh mug = objects::MakeObject("mug");
+  geometry::Transform(mug, Eigen::Affine3d(Eigen::Scaling(1000.0)));
+  const fs::path file = dir / "mug_mm.ply";
+  geometry::SaveMesh(mug, file);
+  const auto as_m = RunCommand(kCli + " inspect " + Quote(file.string()));
+  ASSERT_EQ(as_m.exit_code, 0) << as_m.err;
+  EXPECT_NE(as_m.out.find("warning: the object is"), std::string::npos) << as_m.out;
+  EXPECT_NE(as_m.out.find("--units mm"), std::string::npos) << as_m.out;
+  const auto as_mm = RunCommand(kCli + " inspect " + Quote(file.string()) + " --units mm");
+  ASSERT_EQ(as_mm.exit_code, 0) << as_mm.err;
+  EXPECT_EQ(as_mm.out.find("warning"), std::string::npos) << as_mm.out;
+}
+
+TEST(CliTest, BadInputGivesOneLineErrorAndExitCodeOne) {
+  TempDir dir;
+  std::vector<fs::path> bad{dir / "missing.obj", testing::AssimpModels() / "OFF" / "invalid.off"};
+  for (const auto& entry : fs::directory_iterator(testing::AssimpModels() / "invalid")) bad.push_back(entry.path());
+  for (const fs::path& file : bad) {
+    const auto r = RunCommand(kCli + " inspect " + Quote(file.string()));
+    EXPECT_EQ(r.exit_code, 1) << file << ": " << r.err;
+    EXPECT_EQ(Lines(r.err), 1u) << file << ": " << r.err;
+    EXPECT_EQ(r.err.rfind("dtgrasp: error: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(file.string()), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+  const auto unknown = RunCommand(kCli + " make-object teapot -o " + Quote((dir / "t.stl").string()));
+  EXPECT_EQ(unknown.exit_code, 1);
+  EXPECT_NE(unknown.err.find("teapot"), std::string::npos) << unknown.err;
+  const auto bad_ext = RunCommand(kCli + " make-object box -o " + Quote((dir / "box.off").string()));
+  EXPECT_EQ(bad_ext.exit_code, 1);
+  EXPECT_NE(bad_ext.err.find(".off"), std::string::npos) << bad_ext.err;
+}
+
+}  // namespace
+}  // namespace dtgrasp
