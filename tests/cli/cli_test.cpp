@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "archive.pb.h"
+#include "archive/archive.h"
 #include "fixture/fixture.h"
 #include "fixture/run.h"
 #include "geometry/mesh_io.h"
@@ -50,6 +52,27 @@ TEST(CliTest, MakeObjectWritesEveryObjectAndInspectReadsIt) {
     EXPECT_NE(inspected.out.find("watertight    yes"), std::string::npos) << name << "\n" << inspected.out;
     EXPECT_EQ(inspected.out.find("warning"), std::string::npos) << name << "\n" << inspected.out;
   }
+}
+
+TEST(CliTest, InspectJsonIsTheArchiveSchema) {
+  TempDir dir;
+  const fs::path file = dir / "box.obj";
+  ASSERT_EQ(RunCommand(kCli + " make-object box -o " + Quote(file.string())).exit_code, 0);
+  const auto r = RunCommand(kCli + " inspect --json " + Quote(file.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  archive::MeshSummary summary;
+  archive::FromJson(r.out, &summary);  // throws on anything that is not the schema
+  EXPECT_EQ(summary.source(), file.string());
+  EXPECT_EQ(summary.file_units(), "m");
+  EXPECT_TRUE(summary.watertight());
+  EXPECT_EQ(summary.mass_model(), "solid");
+  EXPECT_EQ(summary.inertia_unit_density_size(), 9);
+  // The default box is 6 x 9 x 14 cm, centred at the origin.
+  EXPECT_NEAR(summary.volume(), 0.06 * 0.09 * 0.14, 1e-9);
+  EXPECT_NEAR(summary.size().z(), 0.14, 1e-7);
+  EXPECT_NEAR(summary.center_of_mass().x(), 0.0, 1e-7);
+  EXPECT_NEAR(summary.max_radius(), 0.5 * std::sqrt(0.06 * 0.06 + 0.09 * 0.09 + 0.14 * 0.14), 1e-7);
+  EXPECT_EQ(summary.warnings_size(), 0);
 }
 
 TEST(CliTest, InspectWarnsWhenAMillimetreFileIsReadAsMetres) {
