@@ -3,6 +3,7 @@
 add_library(dtgrasp_archive
   archive.cpp
   convert.cpp
+  cache.cpp
 )
 add_library(dtgrasp::archive ALIAS dtgrasp_archive)
 target_include_directories(dtgrasp_archive PUBLIC ${PROJECT_SOURCE_DIR}/common)
