@@ -1,5 +1,7 @@
 #include "archive/convert.h"
 
+#include <cmath>
+#include <stdexcept>
 #include <string>
 
 namespace dtgrasp::archive {
@@ -11,6 +13,31 @@ void ToProto(const Eigen::Vector3d& v, Vector3* out) {
 }
 
 Eigen::Vector3d FromProto(const Vector3& v) { return {v.x(), v.y(), v.z()}; }
+
+void ToProto(const Eigen::Isometry3d& X_AB, Pose* out) {
+  ToProto(Eigen::Vector3d(X_AB.translation()), out->mutable_position());
+  const Eigen::Quaterniond q(X_AB.rotation());
+  auto* o = out->mutable_orientation();
+  o->set_w(q.w());
+  o->set_x(q.x());
+  o->set_y(q.y());
+  o->set_z(q.z());
+}
+
+Eigen::Isometry3d FromProto(const Pose& pose) {
+  const Eigen::Vector3d p = FromProto(pose.position());
+  Eigen::Quaterniond q(pose.orientation().w(), pose.orientation().x(), pose.orientation().y(), pose.orientation().z());
+  if (!p.allFinite() || !q.coeffs().allFinite()) throw std::invalid_argument("pose: non-finite value");
+  if (std::abs(q.norm() - 1.0) > 1e-6) {
+    throw std::invalid_argument("pose: the orientation quaternion has norm " + std::to_string(q.norm()) +
+                                ", not 1");
+  }
+  q.normalize();
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = q.toRotationMatrix();
+  X.translation() = p;
+  return X;
+}
 
 MeshSummary ToProto(const geometry::MeshSummary& s) {
   MeshSummary out;

@@ -2,6 +2,7 @@
 // Conversions between dtgrasp's C++ types and the archive schema (idl/archive.proto).
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "archive.pb.h"
 #include "geometry/summary.h"
@@ -11,6 +12,12 @@ namespace dtgrasp::archive {
 
 void ToProto(const Eigen::Vector3d& v, Vector3* out);
 Eigen::Vector3d FromProto(const Vector3& v);
+
+/// A rigid transform as position + unit quaternion.
+void ToProto(const Eigen::Isometry3d& X_AB, Pose* out);
+/// Throws std::invalid_argument for a non-finite pose or a quaternion whose norm is not
+/// within 1e-6 of 1 (it is normalised when within).
+Eigen::Isometry3d FromProto(const Pose& pose);
 
 /// The summary `dtgrasp inspect --json` prints.
 MeshSummary ToProto(const geometry::MeshSummary& summary);

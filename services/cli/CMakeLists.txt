@@ -3,5 +3,7 @@ add_executable(dtgrasp
   main.cpp
   inspect.cpp
   make_object.cpp
+  decompose.cpp
+  quality.cpp
 )
-target_link_libraries(dtgrasp PRIVATE dtgrasp::geometry dtgrasp::objects dtgrasp::archive CLI11::CLI11)
+target_link_libraries(dtgrasp PRIVATE dtgrasp::geometry dtgrasp::objects dtgrasp::archive dtgrasp::superquadric dtgrasp::quality CLI11::CLI11 Threads::Threads)

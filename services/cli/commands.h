@@ -8,5 +8,7 @@ namespace dtgrasp::cli {
 
 void RegisterInspect(CLI::App& app);
 void RegisterMakeObject(CLI::App& app);
+void RegisterDecompose(CLI::App& app);
+void RegisterQuality(CLI::App& app);
 
 }  // namespace dtgrasp::cli

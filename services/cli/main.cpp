@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "dtgrasp 0.1.0");
   dtgrasp::cli::RegisterInspect(app);
   dtgrasp::cli::RegisterMakeObject(app);
+  dtgrasp::cli::RegisterDecompose(app);
+  dtgrasp::cli::RegisterQuality(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,6 +1,8 @@
 // The dtgrasp binary as a user runs it: exit codes, one-line errors, outputs.
 
 #include <algorithm>
+#include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -27,7 +29,7 @@ std::size_t Lines(const std::string& s) { return static_cast<std::size_t>(std::c
 TEST(CliTest, HelpOnEverySubcommand) {
   const auto top = RunCommand(kCli + " --help");
   EXPECT_EQ(top.exit_code, 0);
-  for (const char* sub : {"inspect", "make-object"}) {
+  for (const char* sub : {"inspect", "make-object", "decompose"}) {
     EXPECT_NE(top.out.find(sub), std::string::npos) << sub;
     const auto r = RunCommand(kCli + " " + sub + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
@@ -73,6 +75,43 @@ TEST(CliTest, InspectJsonIsTheArchiveSchema) {
   EXPECT_NEAR(summary.center_of_mass().x(), 0.0, 1e-7);
   EXPECT_NEAR(summary.max_radius(), 0.5 * std::sqrt(0.06 * 0.06 + 0.09 * 0.09 + 0.14 * 0.14), 1e-7);
   EXPECT_EQ(summary.warnings_size(), 0);
+}
+
+TEST(CliTest, DecomposeWritesTheTreeAndLevelMeshesAndUsesTheCache) {
+  TempDir dir;
+  const fs::path mesh = dir / "l.ply", out = dir / "out", cache = dir / "cache";
+  ASSERT_EQ(RunCommand(kCli + " make-object l_bracket -o " + Quote(mesh.string())).exit_code, 0);
+  const std::string cmd = kCli + " decompose " + Quote(mesh.string()) + " --leaves 4 --points 1500 --cache " +
+                          Quote(cache.string());
+  const auto first = RunCommand(cmd + " -o " + Quote(out.string()));
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_NE(first.out.find("decomposed in"), std::string::npos) << first.out;
+  EXPECT_TRUE(first.err.empty()) << first.err;  // no progress line in a pipe
+  std::ifstream json_file(out / "tree.json");
+  std::stringstream json;
+  json << json_file.rdbuf();
+  archive::DecompositionTree tree;
+  archive::FromJson(json.str(), &tree);
+  EXPECT_EQ(tree.nodes_size(), 7);
+  EXPECT_EQ(tree.params().leaves(), 4u);
+  for (int level = 1; level <= 4; ++level) {
+    const fs::path file = out / ("level_" + std::to_string(level) + ".glb");
+    ASSERT_TRUE(fs::exists(file)) << file;
+    EXPECT_EQ(geometry::LoadMesh(file).report.meshes, static_cast<std::size_t>(level)) << file;
+  }
+  EXPECT_TRUE(fs::exists(out / "object.glb"));
+  const auto second = RunCommand(cmd);
+  ASSERT_EQ(second.exit_code, 0) << second.err;
+  EXPECT_NE(second.out.find("from the cache"), std::string::npos) << second.out;
+  // The table is the same whether decomposed or read back.
+  const auto table_start = first.out.find("level  node");
+  const std::string first_table = first.out.substr(table_start, first.out.find("wrote") - table_start);
+  EXPECT_EQ(first_table, second.out.substr(second.out.find("level  node")));
+
+  const auto bad = RunCommand(kCli + " decompose " + Quote(mesh.string()) + " --leaves 0 --no-cache");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("leaves"), std::string::npos) << bad.err;
+  EXPECT_EQ(Lines(bad.err), 1u);
 }
 
 TEST(CliTest, InspectWarnsWhenAMillimetreFileIsReadAsMetres) {

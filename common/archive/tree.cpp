@@ -1,0 +1,155 @@
+#include "archive/tree.h"
+
+#include <stdexcept>
+
+#include "archive/convert.h"
+
+namespace dtgrasp::archive {
+
+void ToProto(const superquadric::Superquadric& sq, Superquadric* out) {
+  ToProto(sq.a, out->mutable_semi_axes());
+  out->set_e1(sq.e1);
+  out->set_e2(sq.e2);
+  ToProto(sq.X_OS, out->mutable_x_os());
+}
+
+superquadric::Superquadric FromProto(const Superquadric& sq) {
+  superquadric::Superquadric out;
+  out.a = FromProto(sq.semi_axes());
+  out.e1 = sq.e1();
+  out.e2 = sq.e2();
+  out.X_OS = FromProto(sq.x_os());
+  out.Validate();
+  return out;
+}
+
+DecompositionParams ToProto(const superquadric::DecompositionConfig& c) {
+  DecompositionParams p;
+  p.set_leaves(static_cast<std::uint32_t>(c.leaves));
+  p.set_neighbours(static_cast<std::uint32_t>(c.neighbours));
+  p.set_split_threshold(c.split_threshold);
+  p.set_min_part_points(static_cast<std::uint32_t>(c.min_part_points));
+  p.set_max_fit_points(static_cast<std::uint32_t>(c.max_fit_points));
+  p.set_sample_points(static_cast<std::uint32_t>(c.sample_points));
+  p.set_seed(c.seed);
+  p.set_fit_max_iterations(static_cast<std::uint32_t>(c.fit.max_iterations));
+  p.set_fit_function_tolerance(c.fit.function_tolerance);
+  p.set_fit_step_tolerance(c.fit.step_tolerance);
+  p.set_fit_initial_damping(c.fit.initial_damping);
+  p.set_fit_try_all_axes(c.fit.try_all_axes);
+  return p;
+}
+
+superquadric::DecompositionConfig FromProto(const DecompositionParams& p) {
+  superquadric::DecompositionConfig c;
+  c.leaves = static_cast<int>(p.leaves());
+  c.neighbours = static_cast<int>(p.neighbours());
+  c.split_threshold = p.split_threshold();
+  c.min_part_points = p.min_part_points();
+  c.max_fit_points = p.max_fit_points();
+  c.sample_points = p.sample_points();
+  c.seed = p.seed();
+  c.fit.max_iterations = static_cast<int>(p.fit_max_iterations());
+  c.fit.function_tolerance = p.fit_function_tolerance();
+  c.fit.step_tolerance = p.fit_step_tolerance();
+  c.fit.initial_damping = p.fit_initial_damping();
+  c.fit.try_all_axes = p.fit_try_all_axes();
+  c.Validate();
+  return c;
+}
+
+DecompositionTree ToProto(const superquadric::DecompositionTree& tree, const std::string& mesh_hash,
+                          const superquadric::DecompositionConfig& config) {
+  DecompositionTree out;
+  out.set_mesh_hash(mesh_hash);
+  *out.mutable_params() = ToProto(config);
+  out.set_leaves(static_cast<std::uint32_t>(tree.leaves));
+  out.set_object_diagonal(tree.object_diagonal);
+  out.mutable_points()->Reserve(static_cast<int>(3 * tree.points.size()));
+  for (const auto& p : tree.points) {
+    out.add_points(p.x());
+    out.add_points(p.y());
+    out.add_points(p.z());
+  }
+  for (const auto& n : tree.nodes) {
+    TreeNode* node = out.add_nodes();
+    node->set_id(static_cast<std::uint32_t>(n.id));
+    node->set_parent(n.parent);
+    if (!n.IsLeaf()) {
+      node->add_children(n.children[0]);
+      node->add_children(n.children[1]);
+    }
+    node->set_level(static_cast<std::uint32_t>(n.level));
+    ToProto(n.superquadric, node->mutable_superquadric());
+    node->set_fit_error(n.fit_error);
+    node->set_rms_distance(n.rms_distance);
+    node->set_fit_status(n.fit_status == superquadric::FitStatus::kConverged ? "converged" : "iteration_limit");
+    node->set_point_count(static_cast<std::uint32_t>(n.point_indices.size()));
+    node->mutable_point_indices()->Add(n.point_indices.begin(), n.point_indices.end());
+  }
+  out.set_split_parts(static_cast<std::uint32_t>(tree.stats.split_parts));
+  out.set_extra_splits(static_cast<std::uint32_t>(tree.stats.extra_splits));
+  out.set_fits(static_cast<std::uint32_t>(tree.stats.fits));
+  return out;
+}
+
+superquadric::DecompositionTree FromProto(const DecompositionTree& in) {
+  superquadric::DecompositionTree tree;
+  if (in.points_size() % 3 != 0) throw std::invalid_argument("tree: point coordinates not a multiple of 3");
+  tree.leaves = static_cast<int>(in.leaves());
+  tree.object_diagonal = in.object_diagonal();
+  for (int i = 0; i < in.points_size(); i += 3) tree.points.emplace_back(in.points(i), in.points(i + 1), in.points(i + 2));
+  for (const TreeNode& n : in.nodes()) {
+    superquadric::DecompositionNode node;
+    node.id = static_cast<int>(n.id());
+    node.parent = n.parent();
+    if (n.children_size() == 2) {
+      node.children = {n.children(0), n.children(1)};
+    } else if (n.children_size() != 0) {
+      throw std::invalid_argument("tree: node " + std::to_string(n.id()) + " has " + std::to_string(n.children_size()) +
+                                  " children (0 or 2 expected)");
+    }
+    node.level = static_cast<int>(n.level());
+    node.superquadric = FromProto(n.superquadric());
+    node.fit_error = n.fit_error();
+    node.rms_distance = n.rms_distance();
+    node.fit_status = n.fit_status() == "converged" ? superquadric::FitStatus::kConverged
+                                                    : superquadric::FitStatus::kIterationLimit;
+    node.point_indices.assign(n.point_indices().begin(), n.point_indices().end());
+    tree.nodes.push_back(std::move(node));
+  }
+  tree.stats.split_parts = in.split_parts();
+  tree.stats.extra_splits = in.extra_splits();
+  tree.stats.fits = in.fits();
+  tree.Validate();
+  return tree;
+}
+
+std::string DecompositionKey(const geometry::TriangleMesh& mesh, const superquadric::DecompositionConfig& config) {
+  std::string params;
+  ToProto(config).SerializeToString(&params);  // proto3 scalars: deterministic bytes
+  return ContentHasher().Add(std::string_view("decomposition/v1")).Add(mesh).Add(params).Hex();
+}
+
+CachedDecomposition DecomposeCached(const geometry::TriangleMesh& mesh, const superquadric::DecompositionConfig& config,
+                                    const Cache* cache) {
+  CachedDecomposition out;
+  out.key = DecompositionKey(mesh, config);
+  if (cache != nullptr) {
+    DecompositionTree stored;
+    if (cache->Load("decomposition", out.key, &stored)) {
+      try {
+        out.tree = FromProto(stored);
+        out.from_cache = true;
+        return out;
+      } catch (const std::invalid_argument&) {
+        // a malformed entry is a miss; it is overwritten below
+      }
+    }
+  }
+  out.tree = superquadric::DecomposeMesh(mesh, config);
+  if (cache != nullptr) cache->Store("decomposition", out.key, ToProto(out.tree, MeshHash(mesh), config));
+  return out;
+}
+
+}  // namespace dtgrasp::archive

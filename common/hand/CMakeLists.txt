@@ -1,0 +1,13 @@
+# The hand as data: URDF + grasp config (YAML) -> immutable HandModel, forward kinematics.
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+find_package(yaml-cpp REQUIRED)
+
+add_library(dtgrasp_hand
+  hand_model.cpp
+)
+add_library(dtgrasp::hand ALIAS dtgrasp_hand)
+target_include_directories(dtgrasp_hand PUBLIC ${PROJECT_SOURCE_DIR}/common)
+target_link_libraries(dtgrasp_hand
+  PUBLIC Eigen3::Eigen
+  PRIVATE PkgConfig::URDFDOM yaml-cpp)
+target_compile_definitions(dtgrasp_hand PRIVATE DTGRASP_HANDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}/hands")

@@ -1,0 +1,175 @@
+#pragma once
+// A robot hand as data: kinematic tree, collision shapes, and how it grasps (which joints
+// close together at which ratios, which break away, the spread preset). Loaded once into
+// an immutable HandModel from a URDF plus a grasp config (YAML); each evaluation keeps
+// its own HandState (STYLE.md 6). Frames: H is the palm link's frame, L a link's frame,
+// J a joint's frame (common/math/NOTATION.md). Units SI.
+
+#include <cstddef>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace dtgrasp::hand {
+
+/// Bad hand description: missing or unreadable file, malformed URDF or YAML, unknown
+/// link or joint, bad ratio or limit. The message names the file and the item at fault.
+class HandError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+enum class ShapeType { kBox, kCylinder, kSphere };
+
+/// One collision primitive of a link, in its own frame G.
+struct Shape {
+  ShapeType type = ShapeType::kBox;
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< box: full edge lengths along x, y, z of G
+  double radius = 0.0;                             ///< cylinder, sphere
+  double length = 0.0;                             ///< cylinder: full length along z_G
+  Eigen::Isometry3d X_LG = Eigen::Isometry3d::Identity();  ///< G in its link's frame L
+
+  /// Smallest full extent (box: smallest edge; cylinder: min(2r, length); sphere: 2r), m.
+  double Thickness() const;
+};
+
+struct Link {
+  std::string name;
+  int parent_joint = -1;  ///< index into HandModel::joints(); -1 for the root link
+  std::vector<Shape> shapes;
+};
+
+enum class JointType { kFixed, kRevolute };
+
+struct Joint {
+  std::string name;
+  JointType type = JointType::kFixed;
+  int parent_link = -1;  ///< index into HandModel::links()
+  int child_link = -1;   ///< its frame is the joint frame J
+  /// J in the parent link's frame at joint value 0 (URDF origin).
+  Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d axis_J = Eigen::Vector3d::UnitZ();  ///< unit rotation axis in J (revolute)
+  double lower = 0.0;  ///< joint limits, rad (0 for fixed joints)
+  double upper = 0.0;
+};
+
+/// One joint of a DOF: joint value = ratio * DOF value (until the joint breaks away).
+struct DofJoint {
+  int joint = -1;          ///< index into HandModel::joints()
+  double ratio = 1.0;      ///< finite, non-zero
+  bool breakaway = false;  ///< see Dof
+};
+
+/// A degree of freedom driving several joints. For a closing DOF (a finger), joints are
+/// listed from the palm outwards, and when a link touches, the joints up to the one that
+/// moves it stop; if that joint has `breakaway`, the joints after it keep closing, if not,
+/// the whole DOF stops.
+struct Dof {
+  std::string name;
+  std::vector<DofJoint> joints;
+  double lower = 0.0;  ///< DOF range, rad: the tightest joint limit / ratio over its joints
+  double upper = 0.0;
+};
+
+/// What the grasp config says about approaching and closing, with its defaults.
+struct GraspSettings {
+  Eigen::Vector3d approach_axis_H = Eigen::Vector3d::UnitZ();  ///< unit, in H
+  Eigen::Vector3d thumb_axis_H = -Eigen::Vector3d::UnitY();   ///< unit, in H, orthogonal to approach
+  double spread_preset = 0.0;             ///< rad, within the spread DOF's range
+  double close_step = 0.01;               ///< rad of DOF per closing step, (0, 0.1]
+  double max_travel = 0.15;               ///< m, longest approach, > 0
+  double contact_threshold = 0.0002;      ///< m, (0, 0.005]
+  double contact_merge_distance = 0.003;  ///< m, [0, 0.05]
+};
+
+/// Per-evaluation state of a hand (STYLE.md 6): joint values and which joints have
+/// stopped (broken away). Made by HandModel::MakeState, changed through the model.
+struct HandState {
+  std::vector<double> joint_values;  ///< per joint, rad (0 for fixed joints)
+  std::vector<double> finger_values; ///< per closing DOF, rad
+  std::vector<char> stopped;         ///< per joint: 1 = no longer follows its DOF
+  double spread = 0.0;               ///< rad
+};
+
+/// Immutable hand: safe to share between threads.
+class HandModel {
+ public:
+  /// Loads a grasp config (YAML) and the URDF it names (relative to the config's folder).
+  /// Throws HandError naming the file and the item: missing/unreadable file, malformed
+  /// YAML or URDF, unknown link or joint, a joint in two DOFs, a ratio that is zero or
+  /// not finite, limits that leave a DOF no range, non-unit or non-finite axes, mesh
+  /// collision geometry (only box, cylinder, sphere are supported), bad settings.
+  static HandModel Load(const std::filesystem::path& config_yaml);
+
+  const std::string& name() const { return name_; }
+  const std::filesystem::path& source() const { return source_; }
+  /// Links in topological order (a parent before its children; siblings by joint name).
+  const std::vector<Link>& links() const { return links_; }
+  /// Joints in the same order: joint i-1 is the parent joint of link i (root has none).
+  const std::vector<Joint>& joints() const { return joints_; }
+  int palm_link() const { return palm_link_; }
+  /// The spread DOF (empty joints for a hand without one). Held fixed while closing.
+  const Dof& spread() const { return spread_; }
+  /// Closing DOFs, one per finger, in config order.
+  const std::vector<Dof>& fingers() const { return fingers_; }
+  const GraspSettings& settings() const { return settings_; }
+
+  /// Index of the named link / joint, or -1.
+  int FindLink(std::string_view name) const;
+  int FindJoint(std::string_view name) const;
+
+  /// For each link: the closing DOF that moves it (-1: moved by none, e.g. palm, knuckles).
+  const std::vector<int>& finger_of_link() const { return finger_of_link_; }
+  /// Whether links a and b are tested against each other (not the same link, not
+  /// parent and child, not in the config's disabled_collisions).
+  bool CollisionEnabled(int link_a, int link_b) const;
+  /// Smallest Thickness() over every shape of the hand, m.
+  double thinnest_shape() const { return thinnest_; }
+  /// For each joint: the farthest any point of the shapes it moves lies from its axis, m
+  /// (a point of those shapes moves at most reach * |dtheta|).
+  const std::vector<double>& joint_reach() const { return joint_reach_; }
+
+  /// The preshape: closing DOFs at their lower bounds, nothing stopped, spread set.
+  /// Throws std::invalid_argument when spread is not finite or outside the spread range.
+  HandState MakeState(double spread) const;
+  /// Sets finger DOF `finger` to q (clamped to its range); joints not stopped follow
+  /// their ratios, stopped joints keep their values.
+  void SetFinger(HandState& state, std::size_t finger, double q) const;
+
+  /// X_HL of every link for the state's joint values (size links()).
+  std::vector<Eigen::Isometry3d> ForwardKinematics(const HandState& state) const;
+  /// Same, into `X_HL` (resized), from raw joint values (size joints()).
+  void ForwardKinematics(const std::vector<double>& joint_values, std::vector<Eigen::Isometry3d>& X_HL) const;
+
+ private:
+  HandModel() = default;
+
+  std::string name_;
+  std::filesystem::path source_;
+  std::vector<Link> links_;
+  std::vector<Joint> joints_;
+  int palm_link_ = 0;
+  Dof spread_;
+  std::vector<Dof> fingers_;
+  GraspSettings settings_;
+  std::vector<int> finger_of_link_;
+  std::vector<char> collision_enabled_;  // links x links
+  double thinnest_ = 0.0;
+  std::vector<double> joint_reach_;
+  Eigen::Isometry3d X_HR_ = Eigen::Isometry3d::Identity();  // root link R in H
+
+  friend class HandLoader;
+};
+
+/// The folder holding the hand descriptions (hands/<name>/<name>.yaml): the environment
+/// variable DTGRASP_HANDS_DIR if set, else the source tree's hands/.
+std::filesystem::path HandsDir();
+/// HandsDir() / name / (name + ".yaml"), e.g. HandConfigPath("barrett").
+std::filesystem::path HandConfigPath(std::string_view name);
+
+}  // namespace dtgrasp::hand

@@ -1,0 +1,548 @@
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "sim/scene.h"
+#include "sim/sim.h"
+
+namespace dtgrasp::sim {
+
+std::string_view ToString(EvalStatus status) {
+  switch (status) {
+    case EvalStatus::kGrasped:
+      return "grasped";
+    case EvalStatus::kStartInCollision:
+      return "start_in_collision";
+    case EvalStatus::kMissed:
+      return "missed";
+  }
+  return "unknown";
+}
+
+std::vector<quality::Contact> QualityContacts(const std::vector<Contact>& contacts) {
+  std::vector<quality::Contact> out;
+  out.reserve(contacts.size());
+  for (const Contact& c : contacts) out.push_back({c.p_OC, -c.nhat_OC});
+  return out;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+// The request with defaults filled in from the hand's config, validated.
+struct Settings {
+  double spread, mu, threshold, tolerance, max_travel, approach_step, close_step, merge;
+};
+
+[[noreturn]] void Bad(const std::string& field, double value, const std::string& range) {
+  std::ostringstream msg;
+  msg << "EvalRequest." << field << ": " << value << " is outside " << range;
+  throw std::invalid_argument(msg.str());
+}
+
+double Check(const std::string& field, double v, double lo, double hi, bool lo_open, bool hi_open) {
+  const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  if (!ok) {
+    std::ostringstream range;
+    range << (lo_open ? "(" : "[") << lo << ", " << hi << (hi_open ? ")" : "]");
+    Bad(field, v, range.str());
+  }
+  return v;
+}
+
+Settings Resolve(const hand::HandModel& hand, const EvalRequest& r) {
+  const hand::GraspSettings& g = hand.settings();
+  const Eigen::Matrix4d& X = r.X_OH.matrix();
+  if (!X.allFinite()) throw std::invalid_argument("EvalRequest.X_OH: not finite");
+  const Eigen::Matrix3d R = X.topLeftCorner<3, 3>();
+  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6 || R.determinant() < 0 ||
+      X.row(3) != Eigen::RowVector4d(0, 0, 0, 1))
+    throw std::invalid_argument("EvalRequest.X_OH: not a rigid transform (rotation not orthonormal within 1e-6)");
+  Settings s;
+  s.spread = r.spread ? Check("spread", *r.spread, hand.spread().lower, hand.spread().upper, false, false)
+                      : g.spread_preset;
+  s.mu = Check("mu", r.mu, 0.0, 10.0, false, false);
+  s.threshold = Check("contact_threshold", r.contact_threshold.value_or(g.contact_threshold), 0.0, 0.005, true, false);
+  s.tolerance = 0.5 * s.threshold;
+  s.max_travel = Check("max_travel", r.max_travel.value_or(g.max_travel), 0.0, 10.0, true, false);
+  s.approach_step = Check("approach_step", r.approach_step.value_or(0.45 * hand.thinnest_shape()), 0.0,
+                          0.5 * hand.thinnest_shape(), true, true);
+  s.close_step = Check("close_step", r.close_step.value_or(g.close_step), 0.0, 0.1, true, false);
+  s.merge = Check("merge_distance", r.merge_distance.value_or(g.contact_merge_distance), 0.0, 0.05, false, false);
+  return s;
+}
+
+// Closest point to p on triangle abc (Ericson, Real-Time Collision Detection, 5.1.5).
+Eigen::Vector3d ClosestOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                  const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+class Simulation {
+ public:
+  Simulation(const SimModel& model, SimData& data, const Settings& s, const EvalRequest& request)
+      : model_(model),
+        hand_(model.hand()),
+        scene_(data.scene()),
+        s_(s),
+        request_(request),
+        nl_(hand_.links().size()) {
+    // Position within its finger's joint list of the joint that moves each link.
+    dof_position_.assign(nl_, -1);
+    for (std::size_t l = 1; l < nl_; ++l) {
+      const int f = hand_.finger_of_link()[l];
+      if (f < 0) continue;
+      const hand::Dof& dof = hand_.fingers()[static_cast<std::size_t>(f)];
+      const int ji = hand_.links()[l].parent_joint;
+      int pos = -1;
+      for (std::size_t k = 0; k < dof.joints.size(); ++k)
+        if (dof.joints[k].joint == ji) pos = static_cast<int>(k);
+      if (pos < 0) pos = dof_position_[static_cast<std::size_t>(hand_.joints()[ji].parent_link)];
+      dof_position_[l] = pos;
+    }
+  }
+
+  EvalResult Run() {
+    EvalResult r;
+    const auto t0 = Clock::now();
+    scene_.queries = 0;
+    scene_.SetInflation(s_.threshold);
+    state_ = hand_.MakeState(s_.spread);
+    hand_.ForwardKinematics(state_.joint_values, X_HL_);
+    r.fingers.resize(hand_.fingers().size());
+    const Eigen::Isometry3d& X_OH0 = request_.X_OH;
+
+    // Start pose.
+    PlaceHand(X_OH0);
+    if (HandHitsObject() || HandInsideObject()) {
+      Finish(r, EvalStatus::kStartInCollision, X_OH0, 0.0);
+      timing_.approach = Seconds(t0, Clock::now());
+      return r;
+    }
+    // Approach in steps, then bisect to the first contact.
+    const Eigen::Vector3d& a_H = hand_.settings().approach_axis_H;
+    const auto pose_at = [&](double d) {
+      Eigen::Isometry3d X = X_OH0;
+      X.translate(d * a_H);
+      return X;
+    };
+    double free = 0.0, hit = -1.0;
+    while (free < s_.max_travel) {
+      const double next = std::min(free + s_.approach_step, s_.max_travel);
+      ++r.steps.approach;
+      PlaceHand(pose_at(next));
+      if (HandHitsObject()) {
+        hit = next;
+        break;
+      }
+      free = next;
+    }
+    if (hit < 0.0) {
+      Finish(r, EvalStatus::kMissed, pose_at(s_.max_travel), s_.max_travel);
+      timing_.approach = Seconds(t0, Clock::now());
+      return r;
+    }
+    while (hit - free > s_.tolerance) {
+      const double mid = 0.5 * (free + hit);
+      ++r.steps.approach_bisection;
+      PlaceHand(pose_at(mid));
+      (HandHitsObject() ? hit : free) = mid;
+    }
+    X_OH_ = pose_at(free);
+    PlaceHand(X_OH_);
+    const auto t1 = Clock::now();
+    timing_.approach = Seconds(t0, t1);
+
+    Close(r);
+    const auto t2 = Clock::now();
+    timing_.close = Seconds(t1, t2);
+
+    Finish(r, EvalStatus::kGrasped, X_OH_, free);
+    FindContacts(r);
+    const auto t3 = Clock::now();
+    timing_.contacts = Seconds(t2, t3);
+
+    if (request_.compute_quality) {
+      quality::QualityRequest q;
+      q.mu = s_.mu;
+      q.p_OCm = model_.p_OCm();
+      q.max_radius = model_.max_radius();
+      q.compute_volume = request_.compute_volume;
+      q.method = request_.quality_method;
+      const quality::QualityResult qr = quality::EvaluateQuality(QualityContacts(r.contacts), q);
+      r.quality_computed = true;
+      r.epsilon = qr.epsilon;
+      r.volume = qr.volume;
+      r.force_closure = qr.force_closure;
+      r.quality_status = qr.status;
+    }
+    timing_.quality = Seconds(t3, Clock::now());
+    return r;
+  }
+
+  const EvalTiming& timing() const { return timing_; }
+
+ private:
+  void PlaceHand(const Eigen::Isometry3d& X_OH) {
+    for (std::size_t l = 0; l < nl_; ++l)
+      if (scene_.HasShapes(l)) scene_.PlaceLink(l, X_OH * X_HL_[l]);
+  }
+
+  bool HandHitsObject() {
+    for (std::size_t l = 0; l < nl_; ++l)
+      if (scene_.HasShapes(l) && scene_.LinkHitsObject(l)) return true;
+    return false;
+  }
+
+  // A link wholly inside the object overlaps no triangle; on a closed mesh the parity of
+  // a ray from each shape's centre tells.
+  bool HandInsideObject() {
+    if (!model_.watertight()) return false;
+    std::vector<Eigen::Vector3d> centres;
+    for (std::size_t l = 0; l < nl_; ++l) scene_.ShapeCentres(l, centres);
+    const Eigen::AlignedBox3d bounds = model_.mesh().Bounds();
+    for (const Eigen::Vector3d& c : centres)
+      if (bounds.contains(c) && scene_.Inside(c)) return true;
+    return false;
+  }
+
+  // Links of finger f moved by its joints from position `first` on.
+  void MovingLinks(std::size_t f, int first, std::vector<std::size_t>& out) const {
+    out.clear();
+    for (std::size_t l = 0; l < nl_; ++l)
+      if (hand_.finger_of_link()[l] == static_cast<int>(f) && dof_position_[l] >= first && scene_.HasShapes(l))
+        out.push_back(l);
+  }
+
+  void PlaceLinks(const std::vector<std::size_t>& links) {
+    for (std::size_t l : links) scene_.PlaceLink(l, X_OH_ * X_HL_[l]);
+  }
+
+  // Whether any moving link touches the object or (if enabled) another link. With
+  // `touching`, collects every touching link instead of stopping at the first.
+  bool Hits(const std::vector<std::size_t>& moving, std::vector<std::size_t>* touching) {
+    bool any = false;
+    for (std::size_t l : moving) {
+      bool hit = scene_.LinkHitsObject(l);
+      if (!hit && request_.self_collision) {
+        for (std::size_t m = 0; m < nl_ && !hit; ++m) {
+          if (!scene_.HasShapes(m) || !hand_.CollisionEnabled(static_cast<int>(l), static_cast<int>(m))) continue;
+          // A pair of moving links is tested once.
+          if (m < l && std::find(moving.begin(), moving.end(), m) != moving.end()) continue;
+          hit = scene_.LinksHit(l, m);
+        }
+      }
+      if (hit) {
+        any = true;
+        if (!touching) return true;
+        touching->push_back(l);
+      }
+    }
+    return any;
+  }
+
+  // Sets finger f to q (state_ and X_HL_) and moves its links there.
+  void SetFinger(std::size_t f, double q, const std::vector<std::size_t>& moving) {
+    hand_.SetFinger(state_, f, q);
+    hand_.ForwardKinematics(state_.joint_values, X_HL_);
+    PlaceLinks(moving);
+  }
+
+  // GraspIt!'s autoGrasp: every finger advances one step per round until it stops.
+  void Close(EvalResult& r) {
+    const std::size_t nf = hand_.fingers().size();
+    std::vector<int> first(nf, 0);  // first joint position still moving
+    std::vector<char> active(nf, 1);
+    std::vector<std::size_t> moving, touching;
+    for (std::size_t f = 0; f < nf; ++f) {
+      const hand::Dof& dof = hand_.fingers()[f];
+      r.fingers[f].stop = FingerStop::kLimit;
+      if (state_.finger_values[f] >= dof.upper) active[f] = 0;
+    }
+    bool any = std::find(active.begin(), active.end(), 1) != active.end();
+    while (any) {
+      any = false;
+      for (std::size_t f = 0; f < nf; ++f) {
+        if (!active[f]) continue;
+        const hand::Dof& dof = hand_.fingers()[f];
+        MovingLinks(f, first[f], moving);
+        const double q0 = state_.finger_values[f];
+        const double q1 = std::min(q0 + s_.close_step, dof.upper);
+        ++r.steps.close;
+        SetFinger(f, q1, moving);
+        if (!Hits(moving, nullptr)) {
+          if (q1 >= dof.upper) {
+            active[f] = 0;
+            r.fingers[f].stop = FingerStop::kLimit;
+          }
+          any = any || active[f];
+          continue;
+        }
+        // Bisect to within the tolerance: no point of a moving link travels farther.
+        double lever = 0.0;
+        for (std::size_t k = static_cast<std::size_t>(first[f]); k < dof.joints.size(); ++k)
+          lever += std::abs(dof.joints[k].ratio) * hand_.joint_reach()[static_cast<std::size_t>(dof.joints[k].joint)];
+        double lo = q0, hi = q1;
+        while ((hi - lo) * lever > s_.tolerance) {
+          const double mid = 0.5 * (lo + hi);
+          ++r.steps.close_bisection;
+          SetFinger(f, mid, moving);
+          (Hits(moving, nullptr) ? hi : lo) = mid;
+        }
+        SetFinger(f, hi, moving);
+        touching.clear();
+        Hits(moving, &touching);
+        SetFinger(f, lo, moving);
+        // The touching links stop with every joint up to the one that moves them.
+        int stop_to = -1;
+        for (std::size_t l : touching) stop_to = std::max(stop_to, dof_position_[l]);
+        if (stop_to < 0) stop_to = static_cast<int>(dof.joints.size()) - 1;  // (not reached: hi overlapped)
+        if (!dof.joints[static_cast<std::size_t>(stop_to)].breakaway)
+          stop_to = static_cast<int>(dof.joints.size()) - 1;
+        for (int k = 0; k <= stop_to; ++k) state_.stopped[static_cast<std::size_t>(dof.joints[k].joint)] = 1;
+        first[f] = stop_to + 1;
+        if (first[f] >= static_cast<int>(dof.joints.size())) {
+          active[f] = 0;
+          r.fingers[f].stop = FingerStop::kContact;
+        } else {
+          r.fingers[f].broke_away = true;
+        }
+        any = any || active[f];
+      }
+    }
+  }
+
+  void Finish(EvalResult& r, EvalStatus status, const Eigen::Isometry3d& X_OH, double distance) {
+    r.status = status;
+    r.X_OH = X_OH;
+    r.approach_distance = distance;
+    r.joint_values = state_.joint_values;
+    for (std::size_t f = 0; f < r.fingers.size(); ++f) {
+      r.fingers[f].value = state_.finger_values[f];
+      if (status != EvalStatus::kGrasped) r.fingers[f].stop = FingerStop::kNotMoved;
+    }
+    r.steps.collision_queries = scene_.queries;
+  }
+
+  // For every link: where its inflated shapes meet the mesh, projected onto the touched
+  // triangle (the point on the surface, the triangle's outward normal); merged within
+  // the merge distance (GraspIt!: 3 mm), each cluster represented by its member nearest
+  // the cluster's mean; then points interior to a planar patch are dropped (below).
+  void FindContacts(EvalResult& r) {
+    const geometry::TriangleMesh& mesh = model_.mesh();
+    const auto& normals = model_.triangle_normals();
+    std::vector<internal::RawContact> raw;
+    std::vector<Contact> points;
+    struct Cluster {
+      Eigen::Vector3d seed, sum;
+      std::vector<std::size_t> members;
+    };
+    std::vector<Cluster> clusters;
+    std::vector<Contact> link_contacts;
+    for (std::size_t l = 0; l < nl_; ++l) {
+      if (!scene_.HasShapes(l)) continue;
+      raw.clear();
+      scene_.InflatedContacts(l, raw);
+      points.clear();
+      clusters.clear();
+      for (const internal::RawContact& c : raw) {
+        const Eigen::Vector3d& n = normals[c.triangle];
+        if (n.isZero()) continue;  // a zero-area triangle: its neighbours give the contact
+        const geometry::Triangle& t = mesh.triangles[c.triangle];
+        Contact p;
+        p.p_OC = ClosestOnTriangle(c.p_O, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
+        p.nhat_OC = n;
+        p.triangle = c.triangle;
+        Cluster* home = nullptr;
+        for (Cluster& k : clusters)
+          if ((k.seed - p.p_OC).norm() < s_.merge || k.seed == p.p_OC) {
+            home = &k;
+            break;
+          }
+        if (!home) {
+          clusters.push_back({p.p_OC, Eigen::Vector3d::Zero(), {}});
+          home = &clusters.back();
+        }
+        home->sum += p.p_OC;
+        home->members.push_back(points.size());
+        points.push_back(p);
+      }
+      link_contacts.clear();
+      for (const Cluster& k : clusters) {
+        const Eigen::Vector3d mean = k.sum / static_cast<double>(k.members.size());
+        std::size_t best = k.members.front();
+        for (std::size_t i : k.members)
+          if ((points[i].p_OC - mean).squaredNorm() < (points[best].p_OC - mean).squaredNorm()) best = i;
+        Contact c = points[best];
+        c.link = static_cast<int>(l);
+        c.link_name = hand_.links()[l].name;
+        c.merged = static_cast<int>(k.members.size());
+        link_contacts.push_back(std::move(c));
+      }
+      DropInteriorOfPlanarPatches(link_contacts);
+      for (Contact& c : link_contacts) r.contacts.push_back(std::move(c));
+      const int f = hand_.finger_of_link()[l];
+      if (f >= 0 && !link_contacts.empty()) r.fingers[static_cast<std::size_t>(f)].touched_object = true;
+    }
+    r.steps.collision_queries = scene_.queries;
+  }
+
+  // Contacts with the same normal in the same plane (one flat facet, or coplanar ones)
+  // act through the same friction cone, and a contact wrench is affine in the point: a
+  // point inside the convex hull of the others adds nothing to the grasp wrench space
+  // (ε and volume are unchanged). Keep the patch's 2-D hull vertices only.
+  static void DropInteriorOfPlanarPatches(std::vector<Contact>& contacts) {
+    // Normals equal to 1e-9; points within 0.1 µm of the plane / of a hull edge count as
+    // on it (ODE reports positions to float precision).
+    constexpr double kNormalTol = 1e-9, kTol = 1e-7;
+    const std::size_t n = contacts.size();
+    if (n < 3) return;
+    std::vector<int> group(n, -1);
+    std::vector<std::size_t> leaders;
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t g = 0; g < leaders.size(); ++g) {
+        const Contact& a = contacts[leaders[g]];
+        if ((a.nhat_OC - contacts[i].nhat_OC).cwiseAbs().maxCoeff() < kNormalTol &&
+            std::abs(a.nhat_OC.dot(contacts[i].p_OC - a.p_OC)) < kTol) {
+          group[i] = static_cast<int>(g);
+          break;
+        }
+      }
+      if (group[i] < 0) {
+        group[i] = static_cast<int>(leaders.size());
+        leaders.push_back(i);
+      }
+    }
+    std::vector<char> keep(n, 1);
+    std::vector<std::size_t> members;
+    for (std::size_t g = 0; g < leaders.size(); ++g) {
+      members.clear();
+      for (std::size_t i = 0; i < n; ++i)
+        if (group[i] == static_cast<int>(g)) members.push_back(i);
+      if (members.size() < 3) continue;
+      // 2-D coordinates in the plane, then Andrew's monotone chain (collinear points off).
+      const Eigen::Vector3d& nn = contacts[leaders[g]].nhat_OC;
+      const Eigen::Vector3d u = nn.unitOrthogonal(), v = nn.cross(u);
+      std::vector<std::pair<Eigen::Vector2d, std::size_t>> pts;
+      for (std::size_t i : members) pts.push_back({Eigen::Vector2d(u.dot(contacts[i].p_OC), v.dot(contacts[i].p_OC)), i});
+      std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) {
+        return a.first.x() < b.first.x() || (a.first.x() == b.first.x() && (a.first.y() < b.first.y() ||
+                                                                            (a.first.y() == b.first.y() && a.second < b.second)));
+      });
+      // a (the hull's last point) stays only if it lies more than kTol left of o -> b.
+      const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+        return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x() - kTol * (b - o).norm();
+      };
+      std::vector<std::size_t> hull(2 * pts.size());
+      std::size_t k = 0;
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        while (k >= 2 && cross(pts[hull[k - 2]].first, pts[hull[k - 1]].first, pts[i].first) <= 0) --k;
+        hull[k++] = i;
+      }
+      for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
+        while (k >= t && cross(pts[hull[k - 2]].first, pts[hull[k - 1]].first, pts[i].first) <= 0) --k;
+        hull[k++] = i;
+      }
+      std::vector<char> on_hull(pts.size(), 0);
+      for (std::size_t i = 0; i + 1 < k || (k == 1 && i == 0); ++i) on_hull[hull[i]] = 1;
+      if (k <= 2) {  // all points (nearly) on one line: keep its two ends
+        on_hull.assign(pts.size(), 0);
+        on_hull.front() = on_hull.back() = 1;
+      }
+      for (std::size_t i = 0; i < pts.size(); ++i)
+        if (!on_hull[i]) keep[pts[i].second] = 0;
+    }
+    std::size_t w = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (keep[i]) {
+        if (w != i) contacts[w] = std::move(contacts[i]);
+        ++w;
+      }
+    contacts.resize(w);
+  }
+
+  const SimModel& model_;
+  const hand::HandModel& hand_;
+  internal::Scene& scene_;
+  const Settings s_;
+  const EvalRequest& request_;
+  const std::size_t nl_;
+  std::vector<int> dof_position_;
+  hand::HandState state_;
+  std::vector<Eigen::Isometry3d> X_HL_;
+  Eigen::Isometry3d X_OH_ = Eigen::Isometry3d::Identity();
+  EvalTiming timing_;
+};
+
+}  // namespace
+
+EvalResult Evaluate(const SimModel& model, SimData& data, const EvalRequest& request) {
+  if (data.model() != &model) throw std::invalid_argument("Evaluate: the SimData was made for another SimModel");
+  const Settings s = Resolve(model.hand(), request);
+  internal::EnsureOdeForThisThread();
+  Simulation sim(model, data, s, request);
+  EvalResult r = sim.Run();
+  data.timing() = sim.timing();
+  return r;
+}
+
+double MaxPenetration(const SimModel& model, SimData& data, const Eigen::Isometry3d& X_OH,
+                      const std::vector<double>& joint_values) {
+  if (data.model() != &model) throw std::invalid_argument("MaxPenetration: the SimData was made for another SimModel");
+  internal::EnsureOdeForThisThread();
+  std::vector<Eigen::Isometry3d> X_HL;
+  model.hand().ForwardKinematics(joint_values, X_HL);
+  internal::Scene& scene = data.scene();
+  double depth = 0.0;
+  for (std::size_t l = 0; l < X_HL.size(); ++l) {
+    if (!scene.HasShapes(l)) continue;
+    scene.PlaceLink(l, X_OH * X_HL[l]);
+    depth = std::max(depth, scene.Penetration(l));
+  }
+  return depth;
+}
+
+}  // namespace dtgrasp::sim
+
+namespace dtgrasp::sim {
+
+std::vector<std::pair<int, int>> SelfCollisions(const SimModel& model, SimData& data,
+                                                const std::vector<double>& joint_values) {
+  if (data.model() != &model) throw std::invalid_argument("SelfCollisions: the SimData was made for another SimModel");
+  internal::EnsureOdeForThisThread();
+  const hand::HandModel& hand = model.hand();
+  std::vector<Eigen::Isometry3d> X_HL;
+  hand.ForwardKinematics(joint_values, X_HL);
+  internal::Scene& scene = data.scene();
+  for (std::size_t l = 0; l < X_HL.size(); ++l)
+    if (scene.HasShapes(l)) scene.PlaceLink(l, X_HL[l]);
+  std::vector<std::pair<int, int>> pairs;
+  for (std::size_t a = 0; a < X_HL.size(); ++a)
+    for (std::size_t b = a + 1; b < X_HL.size(); ++b)
+      if (scene.HasShapes(a) && scene.HasShapes(b) && hand.CollisionEnabled(static_cast<int>(a), static_cast<int>(b)) &&
+          scene.LinksHit(a, b))
+        pairs.emplace_back(static_cast<int>(a), static_cast<int>(b));
+  return pairs;
+}
+
+}  // namespace dtgrasp::sim

@@ -1,0 +1,13 @@
+# Superquadric model, fit and decomposition tree (paper §II, DESIGN.md §1.3-1.4).
+add_library(dtgrasp_superquadric
+  superquadric.cpp
+  fit.cpp
+  decomposition.cpp
+)
+add_library(dtgrasp::superquadric ALIAS dtgrasp_superquadric)
+target_include_directories(dtgrasp_superquadric PUBLIC ${PROJECT_SOURCE_DIR}/common)
+# objects: MakeSuperquadric meshes the surface (for pictures and as the sampling domain).
+# nanoflann (header-only, libnanoflann-dev) finds the distances between parts.
+target_link_libraries(dtgrasp_superquadric
+  PUBLIC dtgrasp::geometry Eigen3::Eigen
+  PRIVATE dtgrasp::objects)

@@ -1,0 +1,86 @@
+#include "archive/tree.h"
+
+#include <gtest/gtest.h>
+
+#include "archive/archive.h"
+#include "fixture/fixture.h"
+#include "objects/procedural.h"
+
+namespace dtgrasp::archive {
+namespace {
+
+superquadric::DecompositionConfig SmallConfig() {
+  superquadric::DecompositionConfig c;
+  c.sample_points = 1200;
+  c.leaves = 4;
+  return c;
+}
+
+void ExpectSameTree(const superquadric::DecompositionTree& a, const superquadric::DecompositionTree& b) {
+  ASSERT_EQ(a.nodes.size(), b.nodes.size());
+  EXPECT_EQ(a.points, b.points);
+  EXPECT_EQ(a.leaves, b.leaves);
+  for (std::size_t i = 0; i < a.nodes.size(); ++i) {
+    const auto &x = a.nodes[i], &y = b.nodes[i];
+    EXPECT_EQ(x.parent, y.parent);
+    EXPECT_EQ(x.children, y.children);
+    EXPECT_EQ(x.level, y.level);
+    EXPECT_EQ(x.point_indices, y.point_indices);
+    EXPECT_EQ(x.fit_error, y.fit_error);
+    EXPECT_EQ(x.superquadric.a, y.superquadric.a);
+    EXPECT_EQ(x.superquadric.e1, y.superquadric.e1);
+    EXPECT_TRUE(x.superquadric.X_OS.isApprox(y.superquadric.X_OS, 1e-14));
+  }
+}
+
+TEST(TreeArchiveTest, ProtoAndJsonRoundTrip) {
+  const geometry::TriangleMesh mesh = objects::MakeObject("l_bracket");
+  const auto config = SmallConfig();
+  const auto tree = superquadric::DecomposeMesh(mesh, config);
+  const DecompositionTree proto = ToProto(tree, MeshHash(mesh), config);
+  EXPECT_EQ(proto.nodes_size(), 2 * config.leaves - 1);
+  EXPECT_EQ(proto.mesh_hash(), MeshHash(mesh));
+  ExpectSameTree(tree, FromProto(proto));
+  DecompositionTree parsed;
+  FromJson(ToJson(proto), &parsed);
+  ExpectSameTree(tree, FromProto(parsed));
+  const auto back = FromProto(proto.params());
+  EXPECT_EQ(DecompositionKey(mesh, back), DecompositionKey(mesh, config));
+}
+
+TEST(TreeArchiveTest, MalformedTreesAreRejected) {
+  const geometry::TriangleMesh mesh = objects::MakeObject("box");
+  const auto config = SmallConfig();
+  DecompositionTree proto = ToProto(superquadric::DecomposeMesh(mesh, config), MeshHash(mesh), config);
+  DecompositionTree bad = proto;
+  bad.mutable_nodes(0)->add_children(5);  // three children
+  EXPECT_THROW(FromProto(bad), std::invalid_argument);
+  bad = proto;
+  bad.mutable_nodes(1)->mutable_superquadric()->set_e1(7.0);
+  EXPECT_THROW(FromProto(bad), std::invalid_argument);
+  bad = proto;
+  bad.mutable_nodes(2)->mutable_point_indices()->RemoveLast();  // children no longer partition
+  EXPECT_THROW(FromProto(bad), std::invalid_argument);
+}
+
+TEST(TreeArchiveTest, CacheHitGivesTheSameTreeAndParametersChangeTheKey) {
+  testing::TempDir dir;
+  const Cache cache(dir / "cache");
+  const geometry::TriangleMesh mesh = objects::MakeObject("mug");
+  auto config = SmallConfig();
+  const auto first = DecomposeCached(mesh, config, &cache);
+  EXPECT_FALSE(first.from_cache);
+  const auto second = DecomposeCached(mesh, config, &cache);
+  EXPECT_TRUE(second.from_cache);
+  EXPECT_EQ(first.key, second.key);
+  ExpectSameTree(first.tree, second.tree);
+  config.seed = 2;
+  EXPECT_NE(DecompositionKey(mesh, config), first.key);
+  config = SmallConfig();
+  config.leaves = 5;
+  EXPECT_NE(DecompositionKey(mesh, config), first.key);
+  EXPECT_FALSE(DecomposeCached(mesh, config, nullptr).from_cache);
+}
+
+}  // namespace
+}  // namespace dtgrasp::archive

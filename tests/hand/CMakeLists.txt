@@ -1,0 +1,1 @@
+dtgrasp_add_test(NAME hand_model_test SOURCES hand_model_test.cpp LIBS dtgrasp::hand)

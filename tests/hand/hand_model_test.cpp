@@ -1,0 +1,258 @@
+#include "hand/hand_model.h"
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "fixture/fixture.h"
+
+namespace dtgrasp::hand {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+const HandModel& Barrett() {
+  static const HandModel hand = HandModel::Load(HandConfigPath("barrett"));
+  return hand;
+}
+
+std::string ReadText(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void WriteText(const std::filesystem::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+// The Barrett fingertip in H, mm, computed by hand from GraspIt!'s Barrett.xml layout:
+// each finger curls in a vertical plane; its proximal joint is 50 mm out from the spread
+// axis (f1, f2 at x = +-25 mm) or from the palm centre (thumb), 1 mm below z = 0; the
+// proximal link (70 mm) is at q + 5 deg above the horizontal, the distal (55 mm) at
+// q + 5 + q/3 + 40 deg (distal_q overrides q/3 after a breakaway).
+Eigen::Vector3d ExpectedTip_mm(int finger, double spread, double q, double distal_q) {
+  const double t1 = q + 5 * kDeg, t12 = t1 + distal_q + 40 * kDeg;
+  const double r = 50 + 70 * std::cos(t1) + 55 * std::cos(t12);
+  const double z = -1 + 70 * std::sin(t1) + 55 * std::sin(t12);
+  Eigen::Vector3d base, out;
+  switch (finger) {
+    case 0:  // f1: from +y towards +x as the spread opens
+      base = {25, 0, 0};
+      out = {std::sin(spread), std::cos(spread), 0};
+      break;
+    case 1:  // f2: from +y towards -x
+      base = {-25, 0, 0};
+      out = {-std::sin(spread), std::cos(spread), 0};
+      break;
+    default:  // the thumb points along -y
+      base = {0, 0, 0};
+      out = {0, -1, 0};
+      break;
+  }
+  return base + r * out + Eigen::Vector3d(0, 0, z);
+}
+
+TEST(HandModelTest, LoadsBarrett) {
+  const HandModel& h = Barrett();
+  EXPECT_EQ(h.name(), "barrett_bh8");
+  ASSERT_EQ(h.links().size(), 12u);
+  ASSERT_EQ(h.joints().size(), 11u);
+  EXPECT_EQ(h.links()[0].name, "palm");
+  EXPECT_EQ(h.palm_link(), 0);
+  for (std::size_t l = 1; l < h.links().size(); ++l) {
+    const Joint& j = h.joints()[static_cast<std::size_t>(h.links()[l].parent_joint)];
+    EXPECT_EQ(j.child_link, static_cast<int>(l));
+    EXPECT_LT(j.parent_link, static_cast<int>(l));  // topological order
+  }
+  ASSERT_EQ(h.fingers().size(), 3u);
+  for (const Dof& f : h.fingers()) {
+    ASSERT_EQ(f.joints.size(), 2u);
+    EXPECT_TRUE(f.joints[0].breakaway);
+    EXPECT_FALSE(f.joints[1].breakaway);
+    EXPECT_DOUBLE_EQ(f.joints[0].ratio, 1.0);
+    EXPECT_NEAR(f.joints[1].ratio, 1.0 / 3.0, 1e-15);
+    EXPECT_DOUBLE_EQ(f.lower, 0.0);
+    EXPECT_NEAR(f.upper, 144 * kDeg, 1e-12);  // distal 48 deg / (1/3) = 144 deg too
+  }
+  EXPECT_EQ(h.spread().joints.size(), 2u);
+  EXPECT_DOUBLE_EQ(h.spread().lower, 0.0);
+  EXPECT_NEAR(h.spread().upper, std::numbers::pi, 1e-15);
+  EXPECT_NEAR(h.settings().spread_preset, 60 * kDeg, 1e-15);
+  EXPECT_EQ(h.settings().approach_axis_H, Eigen::Vector3d::UnitZ());
+  EXPECT_EQ(h.settings().thumb_axis_H, -Eigen::Vector3d::UnitY());
+  EXPECT_DOUBLE_EQ(h.settings().contact_threshold, 0.0002);
+  EXPECT_DOUBLE_EQ(h.settings().close_step, 0.01);
+  EXPECT_DOUBLE_EQ(h.settings().contact_merge_distance, 0.003);
+  EXPECT_DOUBLE_EQ(h.thinnest_shape(), 0.019);
+}
+
+TEST(HandModelTest, FingerOfLinkAndCollisionPairs) {
+  const HandModel& h = Barrett();
+  const auto finger = [&](const char* link) { return h.finger_of_link()[static_cast<std::size_t>(h.FindLink(link))]; };
+  EXPECT_EQ(finger("palm"), -1);
+  EXPECT_EQ(finger("f1_knuckle"), -1);
+  EXPECT_EQ(finger("f1_proximal"), 0);
+  EXPECT_EQ(finger("f1_tip"), 0);
+  EXPECT_EQ(finger("f2_distal"), 1);
+  EXPECT_EQ(finger("f3_proximal"), 2);
+  const auto enabled = [&](const char* a, const char* b) { return h.CollisionEnabled(h.FindLink(a), h.FindLink(b)); };
+  EXPECT_FALSE(enabled("palm", "f3_proximal"));      // disabled in the config
+  EXPECT_FALSE(enabled("f1_knuckle", "f1_proximal"));  // parent and child
+  EXPECT_FALSE(enabled("f1_proximal", "f1_proximal"));
+  EXPECT_TRUE(enabled("palm", "f1_distal"));
+  EXPECT_TRUE(enabled("f1_distal", "f3_distal"));
+  EXPECT_TRUE(enabled("f3_distal", "f1_distal"));
+  EXPECT_EQ(h.FindLink("nope"), -1);
+  // The proximal joint moves points up to 125 mm out (70 + 55) and a little more.
+  const double reach = h.joint_reach()[static_cast<std::size_t>(h.FindJoint("f1_proximal"))];
+  EXPECT_GT(reach, 0.125);
+  EXPECT_LT(reach, 0.2);
+}
+
+TEST(HandModelTest, FingertipsAtPreshapeAndLimits) {
+  const HandModel& h = Barrett();
+  const int tips[3] = {h.FindLink("f1_tip"), h.FindLink("f2_tip"), h.FindLink("f3_tip")};
+  for (double spread : {0.0, 60 * kDeg, 90 * kDeg, 180 * kDeg}) {
+    for (double q : {0.0, 30 * kDeg, 90 * kDeg, 144 * kDeg}) {
+      HandState s = h.MakeState(spread);
+      for (std::size_t f = 0; f < 3; ++f) h.SetFinger(s, f, q);
+      const auto X_HL = h.ForwardKinematics(s);
+      for (int f = 0; f < 3; ++f) {
+        const Eigen::Vector3d p_mm = 1000.0 * X_HL[static_cast<std::size_t>(tips[f])].translation();
+        EXPECT_LT((p_mm - ExpectedTip_mm(f, spread, q, q / 3)).norm(), 1e-9)
+            << "finger " << f << " spread " << spread << " q " << q << ": " << p_mm.transpose();
+      }
+    }
+  }
+  // Spot values at q = 0, spread 0 (mm): r = 50 + 70 cos 5 + 55 cos 45, z = -1 + 70 sin 5 + 55 sin 45.
+  const auto X_HL = h.ForwardKinematics(h.MakeState(0.0));
+  EXPECT_LT((1000.0 * X_HL[static_cast<std::size_t>(tips[0])].translation() -
+             Eigen::Vector3d(25, 158.624502, 43.991775)).norm(), 1e-4);
+  EXPECT_LT((1000.0 * X_HL[static_cast<std::size_t>(tips[2])].translation() -
+             Eigen::Vector3d(0, -158.624502, 43.991775)).norm(), 1e-4);
+  // The palm is the hand frame.
+  EXPECT_TRUE(X_HL[0].isApprox(Eigen::Isometry3d::Identity()));
+}
+
+TEST(HandModelTest, SetFingerFollowsRatiosClampsAndRespectsStoppedJoints) {
+  const HandModel& h = Barrett();
+  HandState s = h.MakeState(h.settings().spread_preset);
+  const int prox = h.FindJoint("f1_proximal"), dist = h.FindJoint("f1_distal");
+  const int spread1 = h.FindJoint("f1_spread"), spread2 = h.FindJoint("f2_spread");
+  EXPECT_NEAR(s.joint_values[static_cast<std::size_t>(spread1)], 60 * kDeg, 1e-15);
+  EXPECT_NEAR(s.joint_values[static_cast<std::size_t>(spread2)], 60 * kDeg, 1e-15);
+  h.SetFinger(s, 0, 0.9);
+  EXPECT_DOUBLE_EQ(s.joint_values[static_cast<std::size_t>(prox)], 0.9);
+  EXPECT_NEAR(s.joint_values[static_cast<std::size_t>(dist)], 0.3, 1e-15);
+  h.SetFinger(s, 0, 10.0);  // clamped to 144 deg
+  EXPECT_NEAR(s.finger_values[0], 144 * kDeg, 1e-15);
+  EXPECT_LE(s.joint_values[static_cast<std::size_t>(dist)], h.joints()[static_cast<std::size_t>(dist)].upper);
+  h.SetFinger(s, 0, -1.0);
+  EXPECT_EQ(s.joint_values[static_cast<std::size_t>(prox)], 0.0);
+  // Breakaway: the proximal stops at 0.9, the distal keeps following q/3.
+  h.SetFinger(s, 0, 0.9);
+  s.stopped[static_cast<std::size_t>(prox)] = 1;
+  h.SetFinger(s, 0, 1.5);
+  EXPECT_DOUBLE_EQ(s.joint_values[static_cast<std::size_t>(prox)], 0.9);
+  EXPECT_NEAR(s.joint_values[static_cast<std::size_t>(dist)], 0.5, 1e-15);
+  const auto X_HL = h.ForwardKinematics(s);
+  const Eigen::Vector3d tip = 1000.0 * X_HL[static_cast<std::size_t>(h.FindLink("f1_tip"))].translation();
+  EXPECT_LT((tip - ExpectedTip_mm(0, 60 * kDeg, 0.9, 0.5)).norm(), 1e-9);
+  // Other fingers untouched.
+  EXPECT_EQ(s.finger_values[1], 0.0);
+}
+
+TEST(HandModelTest, BadSpreadAndJointCountThrow) {
+  const HandModel& h = Barrett();
+  DTGRASP_EXPECT_THROWS_MESSAGE(h.MakeState(-0.1), std::invalid_argument, "spread");
+  DTGRASP_EXPECT_THROWS_MESSAGE(h.MakeState(std::nan("")), std::invalid_argument, "spread");
+  std::vector<Eigen::Isometry3d> X;
+  DTGRASP_EXPECT_THROWS_MESSAGE(h.ForwardKinematics(std::vector<double>(3, 0.0), X), std::invalid_argument,
+                                "3 joint values for 11 joints");
+}
+
+// A copy of the Barrett description in a temp dir, the YAML edited by a regex.
+class BadConfigTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto src = HandsDir() / "barrett";
+    yaml_ = ReadText(src / "barrett.yaml");
+    urdf_ = ReadText(src / "barrett.urdf");
+    ASSERT_FALSE(yaml_.empty());
+    ASSERT_FALSE(urdf_.empty());
+  }
+  std::filesystem::path Write(const std::string& yaml, const std::string& urdf) {
+    WriteText(dir_ / "hand.yaml", yaml);
+    WriteText(dir_ / "barrett.urdf", urdf);
+    return dir_ / "hand.yaml";
+  }
+  std::filesystem::path WithYaml(const std::string& pattern, const std::string& replacement) {
+    const std::string edited = std::regex_replace(yaml_, std::regex(pattern), replacement);
+    EXPECT_NE(edited, yaml_) << "pattern " << pattern << " did not match";
+    return Write(edited, urdf_);
+  }
+  testing::TempDir dir_;
+  std::string yaml_, urdf_;
+};
+
+TEST_F(BadConfigTest, CopyLoads) { EXPECT_NO_THROW(HandModel::Load(Write(yaml_, urdf_))); }
+
+TEST_F(BadConfigTest, MissingFiles) {
+  DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(dir_ / "none.yaml"), HandError, "none.yaml: grasp config not found");
+  const auto path = WithYaml("urdf: barrett.urdf", "urdf: missing.urdf");
+  DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(path), HandError, "missing.urdf: URDF");
+}
+
+TEST_F(BadConfigTest, UnknownJointAndLink) {
+  DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(WithYaml("joint: f2_distal", "joint: f2_middle")), HandError,
+                                "unknown joint 'f2_middle'");
+  DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(WithYaml("palm_link: palm", "palm_link: hand")), HandError,
+                                "palm_link: unknown link 'hand'");
+  DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(WithYaml("\\[palm, f3_proximal\\]", "[palm, f4_proximal]")),
+                                HandError, "unknown link 'f4_proximal'");
+}
+
+TEST_F(BadConfigTest, BadRatio) {
+  for (const char* bad : {"0", "abc", ".nan", "1/3"}) {
+    const auto path = WithYaml("joint: f2_distal, ratio: 0.3333333333333333", std::string("joint: f2_distal, ratio: ") + bad);
+    DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(path), HandError, "bad ratio");
+    DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(path), HandError, "f2_distal");
+    DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(path), HandError, "hand.yaml");
+  }
+}
+
+TEST_F(BadConfigTest, StructuralErrors) {
+  DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(WithYaml("joint: f2_distal,", "joint: f1_distal,")), HandError,
+                                "already in a DOF");
+  DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(WithYaml("joint: f3_proximal,", "joint: f3_tip,")), HandError,
+                                "is fixed");
+  DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(WithYaml("preset_deg: 60", "preset_deg: 200")), HandError,
+                                "preset");
+  DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(WithYaml("thumb_axis: \\[0, -1, 0\\]", "thumb_axis: [0, 0, 1]")),
+                                HandError, "not orthogonal");
+  DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(WithYaml("contact_threshold: 0.0002", "contact_threshold: -1")),
+                                HandError, "contact_threshold");
+  // Distal listed before proximal: not palm-outwards.
+  const std::string swapped = std::regex_replace(
+      yaml_, std::regex("(      - \\{joint: f1_proximal[^\\n]*\\n)(      - \\{joint: f1_distal[^\\n]*\\n)"), "$2$1");
+  ASSERT_NE(swapped, yaml_);
+  DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(Write(swapped, urdf_)), HandError, "from the palm outwards");
+  DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(Write("fingers: [", urdf_)), HandError, "malformed YAML");
+}
+
+TEST_F(BadConfigTest, BadUrdf) {
+  DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(Write(yaml_, "<robot name='x'><link name='a'>")), HandError,
+                                "barrett.urdf: cannot parse URDF");
+  const std::string mesh = std::regex_replace(urdf_, std::regex("<box size=\"0.089 0.089 0.0957\"/>"),
+                                              "<mesh filename=\"palm.stl\"/>");
+  ASSERT_NE(mesh, urdf_);
+  DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(Write(yaml_, mesh)), HandError, "link 'palm': collision mesh");
+}
+
+}  // namespace
+}  // namespace dtgrasp::hand

@@ -1,0 +1,1 @@
+dtgrasp_add_test(NAME sim_test SOURCES sim_test.cpp LIBS dtgrasp::sim dtgrasp::objects Threads::Threads)

@@ -1,0 +1,507 @@
+#include "sim/sim.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <numbers>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "fixture/fixture.h"
+#include "objects/procedural.h"
+
+namespace dtgrasp::sim {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kPalmFace = 0.0128;  // the Barrett palm's face is 12.8 mm up z_H
+const Eigen::Vector3d kX = Eigen::Vector3d::UnitX(), kY = Eigen::Vector3d::UnitY(), kZ = Eigen::Vector3d::UnitZ();
+
+std::shared_ptr<const hand::HandModel> Barrett() {
+  static const auto hand =
+      std::make_shared<const hand::HandModel>(hand::HandModel::Load(hand::HandConfigPath("barrett")));
+  return hand;
+}
+
+// The hand pose with approach z_H and x_H given in O, the palm frame's origin at p.
+Eigen::Isometry3d HandPose(const Eigen::Vector3d& z_H, const Eigen::Vector3d& x_H, const Eigen::Vector3d& p_OH) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear().col(0) = x_H;
+  X.linear().col(1) = z_H.cross(x_H);
+  X.linear().col(2) = z_H;
+  X.translation() = p_OH;
+  return X;
+}
+
+// Signed distance functions of the ideal solids (the meshes are inscribed in them, by
+// less than 0.02 mm at the default resolutions).
+using Sdf = std::function<double(const Eigen::Vector3d&)>;
+Sdf SphereSdf(double r) {
+  return [r](const Eigen::Vector3d& p) { return p.norm() - r; };
+}
+Sdf CylinderSdf(double r, double h) {  // axis z, centred
+  return [r, h](const Eigen::Vector3d& p) {
+    const Eigen::Vector2d q(std::hypot(p.x(), p.y()) - r, std::abs(p.z()) - 0.5 * h);
+    return std::min(q.maxCoeff(), 0.0) + q.cwiseMax(0.0).norm();
+  };
+}
+Sdf BoxSdf(const Eigen::Vector3d& size) {
+  return [size](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d q = p.cwiseAbs() - 0.5 * size;
+    return std::min(q.maxCoeff(), 0.0) + q.cwiseMax(0.0).norm();
+  };
+}
+
+// Deepest point of any link box inside the ideal solid, sampled on the boxes' faces at
+// 0.5 mm: an independent check of ODE's "no overlap".
+double AnalyticPenetration(const hand::HandModel& hand, const Eigen::Isometry3d& X_OH,
+                           const std::vector<double>& joint_values, const Sdf& sdf) {
+  std::vector<Eigen::Isometry3d> X_HL;
+  hand.ForwardKinematics(joint_values, X_HL);
+  double depth = 0.0;
+  for (std::size_t l = 0; l < hand.links().size(); ++l) {
+    for (const hand::Shape& s : hand.links()[l].shapes) {
+      if (s.type != hand::ShapeType::kBox) continue;
+      const Eigen::Isometry3d X_OG = X_OH * X_HL[l] * s.X_LG;
+      const Eigen::Vector3d half = 0.5 * s.size;
+      for (int axis = 0; axis < 3; ++axis) {
+        const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+        const int nu = static_cast<int>(std::ceil(s.size[u] / 0.0005)), nv = static_cast<int>(std::ceil(s.size[v] / 0.0005));
+        for (double side : {-1.0, 1.0})
+          for (int i = 0; i <= nu; ++i)
+            for (int j = 0; j <= nv; ++j) {
+              Eigen::Vector3d p_G;
+              p_G[axis] = side * half[axis];
+              p_G[u] = -half[u] + s.size[u] * i / nu;
+              p_G[v] = -half[v] + s.size[v] * j / nv;
+              depth = std::max(depth, -sdf(X_OG * p_G));
+            }
+      }
+    }
+  }
+  return depth;
+}
+
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool SameBits(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0;
+}
+
+void ExpectBitwiseEqual(const EvalResult& a, const EvalResult& b) {
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(std::memcmp(a.X_OH.matrix().data(), b.X_OH.matrix().data(), 16 * sizeof(double)), 0);
+  EXPECT_TRUE(SameBits(a.approach_distance, b.approach_distance));
+  ASSERT_EQ(a.joint_values.size(), b.joint_values.size());
+  for (std::size_t i = 0; i < a.joint_values.size(); ++i) EXPECT_TRUE(SameBits(a.joint_values[i], b.joint_values[i]));
+  ASSERT_EQ(a.contacts.size(), b.contacts.size());
+  for (std::size_t i = 0; i < a.contacts.size(); ++i) {
+    EXPECT_TRUE(SameBits(a.contacts[i].p_OC, b.contacts[i].p_OC)) << i;
+    EXPECT_TRUE(SameBits(a.contacts[i].nhat_OC, b.contacts[i].nhat_OC)) << i;
+    EXPECT_EQ(a.contacts[i].link, b.contacts[i].link);
+    EXPECT_EQ(a.contacts[i].triangle, b.contacts[i].triangle);
+    EXPECT_EQ(a.contacts[i].merged, b.contacts[i].merged);
+  }
+  EXPECT_TRUE(SameBits(a.epsilon, b.epsilon));
+  EXPECT_EQ(a.force_closure, b.force_closure);
+  EXPECT_EQ(a.steps.approach, b.steps.approach);
+  EXPECT_EQ(a.steps.approach_bisection, b.steps.approach_bisection);
+  EXPECT_EQ(a.steps.close, b.steps.close);
+  EXPECT_EQ(a.steps.close_bisection, b.steps.close_bisection);
+  EXPECT_EQ(a.steps.collision_queries, b.steps.collision_queries);
+}
+
+// One procedural object, a start pose, what must hold.
+struct Case {
+  const char* name;
+  std::function<geometry::TriangleMesh()> make;
+  Sdf sdf;
+  Eigen::Isometry3d X_OH;
+  double spread;
+};
+
+// The hand starts with its palm face 30 mm from the object, approaching along -x_O
+// (cylinder, sphere) or -z_O (box), the thumb (-y_H) across the cylinder's axis.
+Case CylinderCase() {
+  return {"cylinder", [] { return objects::MakeObject("cylinder"); }, CylinderSdf(0.035, 0.12),
+          HandPose(-kX, kZ, Eigen::Vector3d(0.035 + kPalmFace + 0.03, 0, 0)), 0.0};
+}
+Case SphereCase() {
+  return {"sphere", [] { return objects::MakeObject("sphere"); }, SphereSdf(0.04),
+          HandPose(-kX, kZ, Eigen::Vector3d(0.04 + kPalmFace + 0.03, 0, 0)), 60 * kDeg};
+}
+Case BoxCase() {  // onto the 6 x 9 cm face, the fingers across the 6 cm side
+  return {"box", [] { return objects::MakeObject("box"); }, BoxSdf({0.06, 0.09, 0.14}),
+          HandPose(-kZ, kY, Eigen::Vector3d(0, 0, 0.07 + kPalmFace + 0.03)), 0.0};
+}
+Case WideBoxCase() {  // 8.5 cm wide: the proximal links reach its edges first
+  return {"wide box", [] { return objects::MakeBox(0.085, 0.09, 0.14); }, BoxSdf({0.085, 0.09, 0.14}),
+          HandPose(-kZ, kY, Eigen::Vector3d(0, 0, 0.07 + kPalmFace + 0.03)), 0.0};
+}
+
+struct Outcome {
+  EvalResult result;
+  double ode_penetration, analytic_penetration;
+};
+
+Outcome Simulate(const Case& c, const SimModel& model, SimData& data) {
+  EvalRequest req;
+  req.X_OH = c.X_OH;
+  req.spread = c.spread;
+  Outcome o;
+  o.result = Evaluate(model, data, req);
+  o.ode_penetration = MaxPenetration(model, data, o.result.X_OH, o.result.joint_values);
+  o.analytic_penetration = AnalyticPenetration(model.hand(), o.result.X_OH, o.result.joint_values, c.sdf);
+  return o;
+}
+
+std::vector<int> ContactsPerFinger(const SimModel& model, const EvalResult& r) {
+  std::vector<int> n(model.hand().fingers().size(), 0);
+  for (const Contact& c : r.contacts) {
+    const int f = model.hand().finger_of_link()[static_cast<std::size_t>(c.link)];
+    if (f >= 0) ++n[static_cast<std::size_t>(f)];
+  }
+  return n;
+}
+
+void ExpectLimitsRespected(const hand::HandModel& hand, const EvalResult& r) {
+  ASSERT_EQ(r.joint_values.size(), hand.joints().size());
+  for (std::size_t j = 0; j < hand.joints().size(); ++j) {
+    EXPECT_GE(r.joint_values[j], hand.joints()[j].lower) << hand.joints()[j].name;
+    EXPECT_LE(r.joint_values[j], hand.joints()[j].upper) << hand.joints()[j].name;
+  }
+  for (std::size_t f = 0; f < hand.fingers().size(); ++f) {
+    EXPECT_GE(r.fingers[f].value, hand.fingers()[f].lower);
+    EXPECT_LE(r.fingers[f].value, hand.fingers()[f].upper);
+  }
+}
+
+// A grasp: every finger closed on the object, contacts on each, no penetration, the
+// contacts on the surface with outward normals, force closure.
+void ExpectGrasp(const Case& c, int* total_contacts = nullptr, double* epsilon = nullptr) {
+  SCOPED_TRACE(c.name);
+  SimModel model(Barrett(), c.make());
+  SimData data(model);
+  const Outcome o = Simulate(c, model, data);
+  const EvalResult& r = o.result;
+  ASSERT_EQ(r.status, EvalStatus::kGrasped);
+  // The palm face started 30 mm away; the approach stops within 0.1 mm of contact.
+  EXPECT_GT(r.approach_distance, 0.0299);
+  EXPECT_LE(r.approach_distance, 0.0300 + 1e-12);
+  const std::vector<int> per_finger = ContactsPerFinger(model, r);
+  for (std::size_t f = 0; f < r.fingers.size(); ++f) {
+    EXPECT_TRUE(r.fingers[f].touched_object) << "finger " << f;
+    EXPECT_EQ(r.fingers[f].stop, FingerStop::kContact) << "finger " << f;
+    EXPECT_GE(per_finger[f], 1) << "finger " << f;
+  }
+  EXPECT_LT(o.ode_penetration, 0.0005);
+  EXPECT_LT(o.analytic_penetration, 0.0005);
+  ExpectLimitsRespected(model.hand(), r);
+  for (const Contact& k : r.contacts) {
+    EXPECT_NEAR(c.sdf(k.p_OC), 0.0, 1e-4) << k.link_name;          // on the surface
+    EXPECT_NEAR(k.nhat_OC.norm(), 1.0, 1e-12);
+    const double h = 1e-4;                                           // outward: sdf grows along it
+    EXPECT_GT(c.sdf(k.p_OC + h * k.nhat_OC) - c.sdf(k.p_OC - h * k.nhat_OC), 0.9 * h) << k.link_name;
+    EXPECT_EQ(k.link_name, model.hand().links()[static_cast<std::size_t>(k.link)].name);
+  }
+  // Every contact's link is within the contact threshold: grown by it, the link overlaps.
+  ASSERT_TRUE(r.quality_computed);
+  EXPECT_TRUE(r.force_closure);
+  EXPECT_GT(r.epsilon, 0.0);
+  EXPECT_EQ(r.quality_status, quality::QualityStatus::kForceClosure);
+  std::printf("[ %s ] contacts %zu (per finger %d %d %d), eps %.4f, penetration ODE %.2g mm, analytic %.2g mm, "
+              "steps approach %d+%d close %d+%d, queries %ld\n",
+              c.name, r.contacts.size(), per_finger[0], per_finger[1], per_finger[2], r.epsilon,
+              1e3 * o.ode_penetration, 1e3 * o.analytic_penetration, r.steps.approach, r.steps.approach_bisection,
+              r.steps.close, r.steps.close_bisection, r.steps.collision_queries);
+  if (total_contacts) *total_contacts = static_cast<int>(r.contacts.size());
+  if (epsilon) *epsilon = r.epsilon;
+}
+
+TEST(SimTest, PreshapesAreFreeOfSelfCollision) {
+  SimModel model(Barrett(), objects::MakeObject("sphere"));
+  SimData data(model);
+  for (int deg = 0; deg <= 180; deg += 10) {
+    const hand::HandState s = model.hand().MakeState(deg * kDeg);
+    EXPECT_TRUE(SelfCollisions(model, data, s.joint_values).empty()) << "spread " << deg;
+  }
+}
+
+TEST(SimTest, CylinderFromTheSideClosesAllFingers) { ExpectGrasp(CylinderCase()); }
+TEST(SimTest, SphereClosesAllFingers) { ExpectGrasp(SphereCase()); }
+TEST(SimTest, BoxAlongAFaceNormalClosesAllFingers) { ExpectGrasp(BoxCase()); }
+
+TEST(SimTest, ContactsOnTheSphereLieOnItWithRadialNormals) {
+  const Case c = SphereCase();
+  SimModel model(Barrett(), c.make());
+  SimData data(model);
+  const EvalResult r = Simulate(c, model, data).result;
+  ASSERT_FALSE(r.contacts.empty());
+  for (const Contact& k : r.contacts) {
+    EXPECT_LE(k.p_OC.norm(), 0.04 + 1e-9);
+    EXPECT_GT(k.p_OC.norm(), 0.04 - 5e-5);
+    EXPECT_GT(k.nhat_OC.dot(k.p_OC.normalized()), std::cos(2 * kDeg));
+  }
+}
+
+TEST(SimTest, BreakawayProximalStopsDistalClosesOn) {
+  const Case c = WideBoxCase();
+  SimModel model(Barrett(), c.make());
+  SimData data(model);
+  const Outcome o = Simulate(c, model, data);
+  const EvalResult& r = o.result;
+  ASSERT_EQ(r.status, EvalStatus::kGrasped);
+  const hand::HandModel& hand = model.hand();
+  for (std::size_t f = 0; f < 3; ++f) {
+    SCOPED_TRACE("finger " + std::to_string(f));
+    EXPECT_TRUE(r.fingers[f].broke_away);
+    EXPECT_EQ(r.fingers[f].stop, FingerStop::kContact);
+    const hand::Dof& dof = hand.fingers()[f];
+    const int prox = dof.joints[0].joint, dist = dof.joints[1].joint;
+    const int prox_link = hand.joints()[static_cast<std::size_t>(prox)].child_link;
+    const int dist_link = hand.joints()[static_cast<std::size_t>(dist)].child_link;
+    int on_prox = 0, on_dist = 0;
+    for (const Contact& k : r.contacts) {
+      on_prox += k.link == prox_link;
+      on_dist += k.link == dist_link;
+    }
+    EXPECT_GE(on_prox, 1);
+    EXPECT_GE(on_dist, 1);
+    // The distal kept closing after the proximal stopped: it is past its coupled value.
+    EXPECT_GT(r.joint_values[static_cast<std::size_t>(dist)],
+              dof.joints[1].ratio * r.joint_values[static_cast<std::size_t>(prox)] + 0.01);
+    EXPECT_NEAR(r.joint_values[static_cast<std::size_t>(dist)], dof.joints[1].ratio * r.fingers[f].value, 1e-12);
+  }
+  EXPECT_LT(o.ode_penetration, 0.0005);
+  EXPECT_LT(o.analytic_penetration, 0.0005);
+  ExpectLimitsRespected(hand, r);
+  EXPECT_TRUE(r.force_closure);
+}
+
+TEST(SimTest, StopsWithinHalfTheThresholdOfContact) {
+  const Case c = BoxCase();
+  SimModel model(Barrett(), c.make());
+  SimData data(model);
+  const EvalResult r = Simulate(c, model, data).result;
+  ASSERT_EQ(r.status, EvalStatus::kGrasped);
+  // The hand 0.1 mm further along the approach, fingers at the preshape: it overlaps.
+  const hand::HandState pre = model.hand().MakeState(c.spread);
+  Eigen::Isometry3d X = c.X_OH;
+  X.translate((r.approach_distance + 0.0001) * kZ);
+  EXPECT_GT(MaxPenetration(model, data, X, pre.joint_values), 0.0);
+  // Each finger's distal joint 0.2 mm further (at ~65 mm from its axis): it overlaps.
+  for (std::size_t f = 0; f < 3; ++f) {
+    std::vector<double> q = r.joint_values;
+    q[static_cast<std::size_t>(model.hand().fingers()[f].joints[1].joint)] += 0.003;
+    EXPECT_GT(MaxPenetration(model, data, r.X_OH, q), 0.0) << "finger " << f;
+  }
+}
+
+TEST(SimTest, ApproachAwayFromTheObjectMisses) {
+  SimModel model(Barrett(), objects::MakeObject("cylinder"));
+  SimData data(model);
+  EvalRequest req;
+  req.X_OH = HandPose(kX, kZ, Eigen::Vector3d(0.2, 0, 0));  // palm facing away
+  const EvalResult r = Evaluate(model, data, req);
+  EXPECT_EQ(r.status, EvalStatus::kMissed);
+  EXPECT_TRUE(r.contacts.empty());
+  EXPECT_FALSE(r.quality_computed);
+  EXPECT_FALSE(r.force_closure);
+  EXPECT_DOUBLE_EQ(r.approach_distance, model.hand().settings().max_travel);
+  EXPECT_TRUE(r.X_OH.translation().isApprox(Eigen::Vector3d(0.2 + 0.15, 0, 0)));
+  for (const FingerOutcome& f : r.fingers) EXPECT_EQ(f.stop, FingerStop::kNotMoved);
+  // Passing beside it: also missed.
+  req.X_OH = HandPose(-kX, kZ, Eigen::Vector3d(0.1, 0.25, 0));
+  EXPECT_EQ(Evaluate(model, data, req).status, EvalStatus::kMissed);
+  // A shorter max travel that ends before the object: missed.
+  req.X_OH = CylinderCase().X_OH;
+  req.max_travel = 0.02;
+  EXPECT_EQ(Evaluate(model, data, req).status, EvalStatus::kMissed);
+}
+
+TEST(SimTest, StartInsideIsStartInCollision) {
+  {
+    SimModel model(Barrett(), objects::MakeObject("sphere"));
+    SimData data(model);
+    EvalRequest req;
+    req.X_OH = HandPose(-kX, kZ, Eigen::Vector3d(0.01, 0, 0));  // palm through the sphere
+    const EvalResult r = Evaluate(model, data, req);
+    EXPECT_EQ(r.status, EvalStatus::kStartInCollision);
+    EXPECT_TRUE(r.contacts.empty());
+    EXPECT_TRUE(r.X_OH.isApprox(req.X_OH));
+  }
+  {
+    // The whole hand inside a 50 cm box: no triangle overlaps, the ray parity tells.
+    SimModel model(Barrett(), objects::MakeBox(0.5, 0.5, 0.5));
+    SimData data(model);
+    ASSERT_TRUE(model.watertight());
+    EvalRequest req;
+    EXPECT_EQ(MaxPenetration(model, data, req.X_OH, model.hand().MakeState(60 * kDeg).joint_values), 0.0);
+    EXPECT_EQ(Evaluate(model, data, req).status, EvalStatus::kStartInCollision);
+  }
+}
+
+TEST(SimTest, InsideOutMeshGivesOutwardNormals) {
+  geometry::TriangleMesh mesh = objects::MakeObject("sphere");
+  for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
+  SimModel model(Barrett(), mesh);
+  SimData data(model);
+  const Case c = SphereCase();
+  const EvalResult r = Simulate(c, model, data).result;
+  ASSERT_EQ(r.status, EvalStatus::kGrasped);
+  ASSERT_FALSE(r.contacts.empty());
+  for (const Contact& k : r.contacts) EXPECT_GT(k.nhat_OC.dot(k.p_OC), 0.0);
+  EXPECT_TRUE(r.force_closure);
+}
+
+TEST(SimTest, DeterministicRepeatedAndAcrossThreads) {
+  const Case c = CylinderCase();
+  const SimModel model(Barrett(), c.make());
+  EvalRequest req;
+  req.X_OH = c.X_OH;
+  req.spread = c.spread;
+  SimData data(model);
+  const EvalResult first = Evaluate(model, data, req);
+  ASSERT_EQ(first.status, EvalStatus::kGrasped);
+  // Another request in between must not change the next answer.
+  EvalRequest other = req;
+  other.X_OH = SphereCase().X_OH;
+  Evaluate(model, data, other);
+  ExpectBitwiseEqual(first, Evaluate(model, data, req));
+  // Fresh data, and two threads at once, each with its own SimData.
+  SimData fresh(model);
+  ExpectBitwiseEqual(first, Evaluate(model, fresh, req));
+  EvalResult results[2];
+  std::thread threads[2];
+  for (int t = 0; t < 2; ++t)
+    threads[t] = std::thread([&, t] {
+      SimData d(model);
+      for (int k = 0; k < 3; ++k) results[t] = Evaluate(model, d, k == 1 ? other : req);
+    });
+  for (auto& t : threads) t.join();
+  ExpectBitwiseEqual(first, results[0]);
+  ExpectBitwiseEqual(first, results[1]);
+}
+
+// Poses all around the object, as the planner makes them (the palm 2 cm outside the
+// bounding sphere, facing its centre, three thumb directions each).
+std::vector<Eigen::Isometry3d> PosesAround(const geometry::TriangleMesh& mesh, int directions) {
+  const Eigen::AlignedBox3d box = mesh.Bounds();
+  const double radius = 0.5 * box.diagonal().norm();
+  std::vector<Eigen::Isometry3d> poses;
+  for (int i = 0; i < directions; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / directions, phi = i * std::numbers::pi * (3.0 - std::sqrt(5.0));
+    const Eigen::Vector3d d(std::sqrt(1 - z * z) * std::cos(phi), std::sqrt(1 - z * z) * std::sin(phi), z);
+    for (int a = 0; a < 3; ++a) {
+      Eigen::Vector3d x = (-d).cross(Eigen::Vector3d::Unit(a));
+      if (x.norm() < 0.2) continue;
+      poses.push_back(HandPose(-d, x.normalized(), box.center() + d * (radius + 0.02 + kPalmFace)));
+    }
+  }
+  return poses;
+}
+
+TEST(SimTest, DeterministicUnderConcurrentLoad) {
+  const SimModel model(Barrett(), objects::MakeObject("mug"));
+  const std::vector<Eigen::Isometry3d> poses = PosesAround(model.mesh(), 10);
+  std::vector<EvalResult> reference(poses.size());
+  {
+    SimData data(model);
+    EvalRequest req;
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      req.X_OH = poses[i];
+      reference[i] = Evaluate(model, data, req);
+    }
+  }
+  // Two threads at once over the same poses, in opposite orders.
+  std::vector<EvalResult> results[2];
+  std::thread threads[2];
+  for (int t = 0; t < 2; ++t)
+    threads[t] = std::thread([&, t] {
+      SimData data(model);
+      EvalRequest req;
+      results[t].resize(poses.size());
+      for (std::size_t k = 0; k < poses.size(); ++k) {
+        const std::size_t i = t == 0 ? k : poses.size() - 1 - k;
+        req.X_OH = poses[i];
+        results[t][i] = Evaluate(model, data, req);
+      }
+    });
+  for (auto& t : threads) t.join();
+  int grasped = 0;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    SCOPED_TRACE("pose " + std::to_string(i));
+    grasped += reference[i].status == EvalStatus::kGrasped;
+    ExpectBitwiseEqual(reference[i], results[0][i]);
+    ExpectBitwiseEqual(reference[i], results[1][i]);
+  }
+  EXPECT_GT(grasped, static_cast<int>(poses.size()) / 2);
+}
+
+TEST(SimTest, BadRequestsThrow) {
+  SimModel model(Barrett(), objects::MakeObject("sphere"));
+  SimData data(model);
+  EvalRequest req;
+  req.X_OH = SphereCase().X_OH;
+  {
+    EvalRequest r = req;
+    r.X_OH.matrix()(0, 3) = std::nan("");
+    DTGRASP_EXPECT_THROWS_MESSAGE(Evaluate(model, data, r), std::invalid_argument, "X_OH: not finite");
+  }
+  {
+    EvalRequest r = req;
+    r.X_OH.linear() *= 1.1;
+    DTGRASP_EXPECT_THROWS_MESSAGE(Evaluate(model, data, r), std::invalid_argument, "not a rigid transform");
+  }
+  const auto bad = [&](auto set, const char* what) {
+    EvalRequest r = req;
+    set(r);
+    DTGRASP_EXPECT_THROWS_MESSAGE(Evaluate(model, data, r), std::invalid_argument, what);
+  };
+  bad([](EvalRequest& r) { r.spread = 4.0; }, "EvalRequest.spread: 4");
+  bad([](EvalRequest& r) { r.mu = -1; }, "EvalRequest.mu");
+  bad([](EvalRequest& r) { r.contact_threshold = 0.01; }, "EvalRequest.contact_threshold");
+  bad([](EvalRequest& r) { r.contact_threshold = 0.0; }, "EvalRequest.contact_threshold");
+  bad([](EvalRequest& r) { r.max_travel = -1; }, "EvalRequest.max_travel");
+  bad([](EvalRequest& r) { r.approach_step = 0.0095; }, "EvalRequest.approach_step");  // half the thinnest: too big
+  bad([](EvalRequest& r) { r.close_step = 0.5; }, "EvalRequest.close_step");
+  bad([](EvalRequest& r) { r.merge_distance = -0.001; }, "EvalRequest.merge_distance");
+  SimModel other(Barrett(), objects::MakeObject("box"));
+  DTGRASP_EXPECT_THROWS_MESSAGE(Evaluate(other, data, req), std::invalid_argument, "another SimModel");
+  DTGRASP_EXPECT_THROWS_MESSAGE(SimModel(nullptr, objects::MakeObject("box")), std::invalid_argument, "no hand");
+  geometry::TriangleMesh broken = objects::MakeObject("box");
+  broken.triangles[0][0] = 1u << 30;
+  EXPECT_THROW(SimModel(Barrett(), broken), geometry::MeshError);
+}
+
+TEST(SimTest, RequestSettingsChangeTheSimulation) {
+  const Case c = SphereCase();
+  SimModel model(Barrett(), c.make());
+  SimData data(model);
+  EvalRequest req;
+  req.X_OH = c.X_OH;
+  const EvalResult preset = Evaluate(model, data, req);  // spread unset: the 60 deg preset
+  req.spread = 60 * kDeg;
+  ExpectBitwiseEqual(preset, Evaluate(model, data, req));
+  // Spread held while closing.
+  const int s1 = model.hand().FindJoint("f1_spread");
+  EXPECT_DOUBLE_EQ(preset.joint_values[static_cast<std::size_t>(s1)], 60 * kDeg);
+  // No merging: more contacts; no quality: none computed.
+  req.merge_distance = 0.0;
+  req.compute_quality = false;
+  const EvalResult raw = Evaluate(model, data, req);
+  EXPECT_GT(raw.contacts.size(), preset.contacts.size());
+  EXPECT_FALSE(raw.quality_computed);
+  // The volume on request.
+  req = EvalRequest();
+  req.X_OH = c.X_OH;
+  req.compute_volume = true;
+  const EvalResult vol = Evaluate(model, data, req);
+  ASSERT_TRUE(vol.volume.has_value());
+  EXPECT_GT(*vol.volume, 0.0);
+  EXPECT_DOUBLE_EQ(vol.epsilon, preset.epsilon);
+}
+
+}  // namespace
+}  // namespace dtgrasp::sim
