@@ -5,7 +5,8 @@ add_library(dtgrasp_archive
   convert.cpp
   cache.cpp
   tree.cpp
+  grasp.cpp
 )
 add_library(dtgrasp::archive ALIAS dtgrasp_archive)
 target_include_directories(dtgrasp_archive PUBLIC ${PROJECT_SOURCE_DIR}/common)
-target_link_libraries(dtgrasp_archive PUBLIC dtgrasp::archive_proto dtgrasp::geometry dtgrasp::superquadric)
+target_link_libraries(dtgrasp_archive PUBLIC dtgrasp::archive_proto dtgrasp::geometry dtgrasp::superquadric dtgrasp::sim)

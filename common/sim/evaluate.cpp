@@ -21,6 +21,18 @@ std::string_view ToString(EvalStatus status) {
   return "unknown";
 }
 
+std::string_view ToString(FingerStop stop) {
+  switch (stop) {
+    case FingerStop::kNotMoved:
+      return "not_moved";
+    case FingerStop::kContact:
+      return "contact";
+    case FingerStop::kLimit:
+      return "limit";
+  }
+  return "unknown";
+}
+
 std::vector<quality::Contact> QualityContacts(const std::vector<Contact>& contacts) {
   std::vector<quality::Contact> out;
   out.reserve(contacts.size());

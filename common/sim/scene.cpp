@@ -7,6 +7,8 @@
 
 #include <ode/ode.h>
 
+#include "sim/overlap.h"
+
 namespace dtgrasp::sim::internal {
 
 void EnsureOdeForThisThread() {
@@ -95,6 +97,7 @@ struct Scene::Ode {
     hand::Shape shape;
     dGeomID geom = nullptr;
     dGeomID inflated = nullptr;
+    Obb obb;  // boxes: the same box, for exact box-box tests
   };
   std::vector<ShapeGeoms> shapes;
   std::vector<dContactGeom> buffer = std::vector<dContactGeom>(kMaxContacts);
@@ -143,6 +146,7 @@ Scene::Scene(const SimModel& model) : ode_(std::make_unique<Ode>()) {
       g.shape = s;
       g.geom = MakeGeom(s, 0.0);
       g.inflated = MakeGeom(s, 0.0);
+      g.obb.half = 0.5 * s.size;
       ode_->shapes.push_back(g);
     }
   }
@@ -163,6 +167,7 @@ void Scene::PlaceLink(std::size_t link, const Eigen::Isometry3d& X_OL) {
     const Eigen::Isometry3d X_OG = X_OL * g.shape.X_LG;
     SetPose(g.geom, X_OG);
     SetPose(g.inflated, X_OG);
+    g.obb.X_OB = X_OG;
   }
 }
 
@@ -171,7 +176,7 @@ bool Scene::LinkHitsObject(std::size_t link) {
     dGeomID g = ode_->shapes[static_cast<std::size_t>(i)].geom;
     ++queries;
     if (!AabbOverlap(g, ode_->object)) continue;
-    // nolock
+    std::lock_guard lock(TrimeshMutex());
     if (dCollide(ode_->object, g, 1 | CONTACTS_UNIMPORTANT, ode_->buffer.data(), sizeof(dContactGeom)) > 0) return true;
   }
   return false;
@@ -180,11 +185,15 @@ bool Scene::LinkHitsObject(std::size_t link) {
 bool Scene::LinksHit(std::size_t a, std::size_t b) {
   for (int i : links_[a]) {
     for (int j : links_[b]) {
-      dGeomID ga = ode_->shapes[static_cast<std::size_t>(i)].geom;
-      dGeomID gb = ode_->shapes[static_cast<std::size_t>(j)].geom;
+      const Ode::ShapeGeoms& sa = ode_->shapes[static_cast<std::size_t>(i)];
+      const Ode::ShapeGeoms& sb = ode_->shapes[static_cast<std::size_t>(j)];
       ++queries;
-      if (!AabbOverlap(ga, gb)) continue;
-      if (dCollide(ga, gb, 1 | CONTACTS_UNIMPORTANT, ode_->buffer.data(), sizeof(dContactGeom)) > 0) return true;
+      if (!AabbOverlap(sa.geom, sb.geom)) continue;
+      if (sa.shape.type == hand::ShapeType::kBox && sb.shape.type == hand::ShapeType::kBox) {
+        if (ObbsOverlap(sa.obb, sb.obb)) return true;
+      } else if (dCollide(sa.geom, sb.geom, 1 | CONTACTS_UNIMPORTANT, ode_->buffer.data(), sizeof(dContactGeom)) > 0) {
+        return true;
+      }
     }
   }
   return false;

@@ -12,7 +12,11 @@
 //
 // Threading (STYLE.md 6): SimModel is immutable and shared; each thread owns a SimData
 // (its ODE geoms) and calls Evaluate with it. Evaluate is deterministic: the same model
-// and request give bitwise the same result, on any thread.
+// and request give bitwise the same result, on any thread, whatever ran before.
+// Debian's ODE 0.16 is built without thread-local collision caches (no
+// ODE_EXT_mt_collisions), so the triangle-mesh queries themselves are serialised on a
+// process-wide mutex: threads are safe but the mesh queries do not run in parallel
+// (worker processes do).
 //
 // Frames (common/math/NOTATION.md): O object (the mesh's frame), H hand (palm; approach
 // along the hand's approach axis, +z_H for the Barrett), L a link.
@@ -168,6 +172,9 @@ enum class FingerStop {
   kLimit,     ///< it reached its DOF limit (after any breakaway)
 };
 
+/// "not_moved", "contact", "limit".
+std::string_view ToString(FingerStop stop);
+
 struct FingerOutcome {
   FingerStop stop = FingerStop::kNotMoved;
   double value = 0.0;           ///< DOF value at the end, rad
@@ -185,7 +192,8 @@ struct EvalSteps {
 
 struct EvalResult {
   EvalStatus status = EvalStatus::kMissed;
-  /// The hand's pose at the end (start pose moved along the approach axis), in O.
+  /// The hand's pose at the end, in O: the start pose moved along the approach axis to
+  /// the first contact (kGrasped), by max_travel (kMissed), or not (kStartInCollision).
   Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();
   double approach_distance = 0.0;  ///< m travelled from the start pose
   std::vector<double> joint_values;  ///< per hand joint, rad, at the end

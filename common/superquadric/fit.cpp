@@ -59,6 +59,9 @@ void FitConfig::Validate() const {
   if (!(rms_tolerance >= 0.0 && rms_tolerance < 0.1)) ThrowConfig("rms_tolerance", rms_tolerance, "[0, 0.1)");
   if (!(step_tolerance >= 0.0 && step_tolerance < 0.1)) ThrowConfig("step_tolerance", step_tolerance, "[0, 0.1)");
   if (!(initial_damping > 0.0 && initial_damping <= 1e3)) ThrowConfig("initial_damping", initial_damping, "(0, 1e3]");
+  if (!(screening_iterations >= 0 && screening_iterations <= max_iterations)) {
+    ThrowConfig("screening_iterations", screening_iterations, "[0, max_iterations]");
+  }
 }
 
 std::string_view ToString(FitStatus status) {
@@ -143,8 +146,9 @@ void FitProblem::Project(FitParams& p) {
 double FitProblem::Cost(const FitParams& params) const {
   double cost = 0.0;
   const Eigen::Matrix3d R_SN = params.R_NS.transpose();
+  const Eigen::Vector3d log_a = params.a.array().log().matrix();
   for (const Eigen::Vector3d& p_N : points_N_) {
-    const double r = EvaluateRadial(R_SN * (p_N - params.p_NS), params.a, params.e1, params.e2).r;
+    const double r = EvaluateRadial(R_SN * (p_N - params.p_NS), params.a, log_a, params.e1, params.e2).r;
     cost += r * r;
   }
   return cost;
@@ -156,10 +160,11 @@ double FitProblem::Linearise(const FitParams& params, Eigen::VectorXd& r, Jacobi
   J.resize(static_cast<Eigen::Index>(n), kParams);
   const Eigen::Matrix3d R_SN = params.R_NS.transpose();
   double cost = 0.0;
+  const Eigen::Vector3d log_a = params.a.array().log().matrix();
   RadialDerivatives d;
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d q = R_SN * (points_N_[i] - params.p_NS);
-    const RadialValue v = EvaluateRadial(q, params.a, params.e1, params.e2, &d);
+    const RadialValue v = EvaluateRadial(q, params.a, log_a, params.e1, params.e2, &d);
     const auto row = static_cast<Eigen::Index>(i);
     r(row) = v.r;
     cost += v.r * v.r;
@@ -275,12 +280,25 @@ FitResult FitSuperquadric(std::span<const Eigen::Vector3d> points_O, const FitCo
   best.cost = std::numeric_limits<double>::infinity();
   int best_axis = 0, total = 0;
   const int guesses = config.try_all_axes ? 3 : 1;
+  const bool screen = guesses > 1 && config.screening_iterations > 0;
+  FitConfig first_leg = config;
+  if (screen) first_leg.max_iterations = config.screening_iterations;
   for (int axis = 0; axis < guesses; ++axis) {
-    const internal::LmRun run = problem.RunLevenbergMarquardt(problem.InitialGuess(axis), config);
+    const internal::LmRun run = problem.RunLevenbergMarquardt(problem.InitialGuess(axis), first_leg);
     total += run.iterations;
     if (run.cost < best.cost) {  // ties keep the lower axis index
       best = run;
       best_axis = axis;
+    }
+  }
+  if (screen && best.status == FitStatus::kIterationLimit) {
+    FitConfig rest = config;
+    rest.max_iterations = config.max_iterations - config.screening_iterations;
+    if (rest.max_iterations > 0) {
+      internal::LmRun run = problem.RunLevenbergMarquardt(best.params, rest);
+      total += run.iterations;
+      run.iterations += best.iterations;
+      best = run;
     }
   }
   FitResult result = problem.MakeResult(best);

@@ -36,6 +36,11 @@ struct FitConfig {
   /// Try each of the three principal axes as z_S and keep the best fit (true), or only
   /// the axis of largest variance (false: a third of the time).
   bool try_all_axes = true;
+  /// With try_all_axes: run each initial guess this many iterations, then continue only
+  /// the one with the lowest cost so far (0: run all three to convergence). The three
+  /// starts usually separate within a few steps; screening saves about half the time.
+  /// Range [0, max_iterations].
+  int screening_iterations = 0;
 
   /// Throws std::invalid_argument naming the first field out of range.
   void Validate() const;

@@ -37,13 +37,18 @@ struct RadialValue {
 };
 
 namespace detail {
+// log(exp(a) + exp(b)) and the softmax weights, with one exp and one log1p.
 inline double LogSumExp(double a, double b, double* wa, double* wb) {
-  const double m = std::max(a, b);
-  const double ea = std::exp(a - m), eb = std::exp(b - m);
-  const double s = ea + eb;
-  *wa = ea / s;
-  *wb = eb / s;
-  return m + std::log(s);
+  const double e = std::exp(-std::abs(a - b));  // in (0, 1]
+  const double inv = 1.0 / (1.0 + e);
+  if (a >= b) {
+    *wa = inv;
+    *wb = e * inv;
+    return a + std::log1p(e);
+  }
+  *wa = e * inv;
+  *wb = inv;
+  return b + std::log1p(e);
 }
 // w log w with 0 log 0 = 0, given log w directly (never log of an underflowed weight).
 inline double WLogW(double w, double log_w) { return w > 0.0 ? w * log_w : 0.0; }
@@ -51,8 +56,8 @@ inline double WLogW(double w, double log_w) { return w > 0.0 ? w * log_w : 0.0; 
 
 /// Signed radial distance of q (in S) to the superquadric (a, e1, e2) centred at S's
 /// origin; derivatives when `d` is not null. Preconditions: a > 0, e in [0.1, 2], q finite.
-inline RadialValue EvaluateRadial(const Eigen::Vector3d& q, const Eigen::Vector3d& a, double e1, double e2,
-                                  RadialDerivatives* d = nullptr) {
+inline RadialValue EvaluateRadial(const Eigen::Vector3d& q, const Eigen::Vector3d& a, const Eigen::Vector3d& log_a,
+                                  double e1, double e2, RadialDerivatives* d = nullptr) {
   RadialValue out;
   const double n = std::max(q.norm(), 1e-100);
   const double delta = 1e-9 * n;
@@ -61,9 +66,9 @@ inline RadialValue EvaluateRadial(const Eigen::Vector3d& q, const Eigen::Vector3
   // Norm of the smoothed point (|x| -> sqrt(x^2 + delta^2)): G is homogeneous in it, so
   // rho stays the surface radius even when q is (numerically) the centre.
   const double ns = std::sqrt(qx2 + qy2 + qz2);
-  const double lx = 0.5 * std::log(qx2) - std::log(a.x());
-  const double ly = 0.5 * std::log(qy2) - std::log(a.y());
-  const double lz = 0.5 * std::log(qz2) - std::log(a.z());
+  const double lx = 0.5 * std::log(qx2) - log_a.x();
+  const double ly = 0.5 * std::log(qy2) - log_a.y();
+  const double lz = 0.5 * std::log(qz2) - log_a.z();
   const double u = (2.0 / e2) * lx, v = (2.0 / e2) * ly;
   double wu, wv;
   const double A = detail::LogSumExp(u, v, &wu, &wv);
@@ -81,7 +86,7 @@ inline RadialValue EvaluateRadial(const Eigen::Vector3d& q, const Eigen::Vector3
   out.dlogG_dq = Eigen::Vector3d(gx * q.x() / qx2, gy * q.y() / qy2, gz * q.z() / qz2);
   if (d != nullptr) {
     // r = n - ns / G:  dr/dq = q/n - (q/ns)/G + rho dlogG/dq,  dr/dθ = rho dlogG/dθ.
-    const double inv_g = std::exp(-log_g);
+    const double inv_g = rho / ns;
     d->dr_dq = q / n - (q / ns) * inv_g + rho * out.dlogG_dq;
     d->dr_da = Eigen::Vector3d(-rho * gx / a.x(), -rho * gy / a.y(), -rho * gz / a.z());
     const double h1 = -(detail::WLogW(w1, b1 - L) + detail::WLogW(w2, b2 - L));
@@ -90,6 +95,12 @@ inline RadialValue EvaluateRadial(const Eigen::Vector3d& q, const Eigen::Vector3
     d->dr_de2 = rho * 0.5 * w1 * h2;
   }
   return out;
+}
+
+/// As above, computing log(a) itself (for single evaluations; loops hoist it).
+inline RadialValue EvaluateRadial(const Eigen::Vector3d& q, const Eigen::Vector3d& a, double e1, double e2,
+                                  RadialDerivatives* d = nullptr) {
+  return EvaluateRadial(q, a, a.array().log().matrix(), e1, e2, d);
 }
 
 }  // namespace dtgrasp::superquadric::internal

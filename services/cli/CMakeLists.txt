@@ -5,5 +5,7 @@ add_executable(dtgrasp
   make_object.cpp
   decompose.cpp
   quality.cpp
+  evaluate.cpp
 )
-target_link_libraries(dtgrasp PRIVATE dtgrasp::geometry dtgrasp::objects dtgrasp::archive dtgrasp::superquadric dtgrasp::quality CLI11::CLI11 Threads::Threads)
+target_link_libraries(dtgrasp PRIVATE dtgrasp::geometry dtgrasp::objects dtgrasp::archive dtgrasp::superquadric dtgrasp::quality dtgrasp::sim CLI11::CLI11 Threads::Threads)
+target_compile_definitions(dtgrasp PRIVATE DTGRASP_HANDS_DIR="${PROJECT_SOURCE_DIR}/hands")

@@ -10,5 +10,6 @@ void RegisterInspect(CLI::App& app);
 void RegisterMakeObject(CLI::App& app);
 void RegisterDecompose(CLI::App& app);
 void RegisterQuality(CLI::App& app);
+void RegisterEvaluate(CLI::App& app);
 
 }  // namespace dtgrasp::cli

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   dtgrasp::cli::RegisterMakeObject(app);
   dtgrasp::cli::RegisterDecompose(app);
   dtgrasp::cli::RegisterQuality(app);
+  dtgrasp::cli::RegisterEvaluate(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

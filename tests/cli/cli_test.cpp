@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -29,7 +30,7 @@ std::size_t Lines(const std::string& s) { return static_cast<std::size_t>(std::c
 TEST(CliTest, HelpOnEverySubcommand) {
   const auto top = RunCommand(kCli + " --help");
   EXPECT_EQ(top.exit_code, 0);
-  for (const char* sub : {"inspect", "make-object", "decompose"}) {
+  for (const char* sub : {"inspect", "make-object", "decompose", "evaluate", "quality"}) {
     EXPECT_NE(top.out.find(sub), std::string::npos) << sub;
     const auto r = RunCommand(kCli + " " + sub + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
@@ -112,6 +113,51 @@ TEST(CliTest, DecomposeWritesTheTreeAndLevelMeshesAndUsesTheCache) {
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.err.find("leaves"), std::string::npos) << bad.err;
   EXPECT_EQ(Lines(bad.err), 1u);
+}
+
+TEST(CliTest, EvaluateAGraspAndCheckItsEpsilonWithQuality) {
+  TempDir dir;
+  const fs::path mesh = dir / "cyl.stl";
+  ASSERT_EQ(RunCommand(kCli + " make-object cylinder -o " + Quote(mesh.string())).exit_code, 0);
+  // From the side (+x), approach -x_O, fingers closing around the axis z_O.
+  const std::string pose = " --pose 0.15,0,0,0.70710678118654757,0,-0.70710678118654757,0";
+  const auto r = RunCommand(kCli + " evaluate " + Quote(mesh.string()) + pose + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  archive::GraspResult grasp;
+  archive::FromJson(r.out, &grasp);
+  EXPECT_EQ(grasp.status(), "grasped");
+  EXPECT_TRUE(grasp.force_closure());
+  EXPECT_GE(grasp.contacts_size(), 3);
+  // The same contacts through `dtgrasp quality` give the same ε (the check any other
+  // tool can make on the very same contacts).
+  const auto summary = RunCommand(kCli + " inspect --json " + Quote(mesh.string()));
+  archive::MeshSummary ms;
+  archive::FromJson(summary.out, &ms);
+  std::ofstream contacts(dir / "contacts.txt");
+  contacts << std::setprecision(17) << "center " << ms.center_of_mass().x() << " " << ms.center_of_mass().y() << " "
+           << ms.center_of_mass().z() << "\nmax_radius " << ms.max_radius() << "\n";
+  for (const auto& c : grasp.contacts()) {
+    contacts << "contact " << c.p_oc().x() << " " << c.p_oc().y() << " " << c.p_oc().z() << " " << -c.nhat_oc().x()
+             << " " << -c.nhat_oc().y() << " " << -c.nhat_oc().z() << "\n";
+  }
+  contacts.close();
+  const auto q = RunCommand(kCli + " quality " + Quote((dir / "contacts.txt").string()) + " --json");
+  ASSERT_EQ(q.exit_code, 0) << q.err;
+  const auto at = q.out.find("\"epsilon\":");
+  ASSERT_NE(at, std::string::npos) << q.out;
+  const double eps = std::stod(q.out.substr(at + 11));
+  EXPECT_NEAR(eps, grasp.epsilon(), 1e-9 * std::max(1.0, grasp.epsilon())) << q.out;
+
+  const auto missed = RunCommand(kCli + " evaluate " + Quote(mesh.string()) +
+                                 " --pose 0.15,0.3,0,0.70710678118654757,0,-0.70710678118654757,0");
+  ASSERT_EQ(missed.exit_code, 0) << missed.err;
+  EXPECT_NE(missed.out.find("missed"), std::string::npos) << missed.out;
+  const auto bad = RunCommand(kCli + " evaluate " + Quote(mesh.string()) + " --pose 0,0,0,2,0,0,0");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("quaternion"), std::string::npos) << bad.err;
+  const auto bad_line = RunCommand(kCli + " quality " + Quote(mesh.string()));
+  EXPECT_EQ(bad_line.exit_code, 1);
+  EXPECT_EQ(Lines(bad_line.err), 1u) << bad_line.err;
 }
 
 TEST(CliTest, InspectWarnsWhenAMillimetreFileIsReadAsMetres) {

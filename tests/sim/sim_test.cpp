@@ -279,6 +279,30 @@ TEST(SimTest, BreakawayProximalStopsDistalClosesOn) {
   EXPECT_TRUE(r.force_closure);
 }
 
+TEST(SimTest, FingersClosingPastAThinRodStopOnTheHandItself) {
+  // The palm lands on the end of a 1 cm rod; the fingers close past it and stop on each
+  // other or the palm, never overlapping, within their limits.
+  SimModel model(Barrett(), objects::MakeCylinder(0.005, 0.1, 32));
+  SimData data(model);
+  for (double spread : {0.0, 60 * kDeg, 180 * kDeg}) {
+    SCOPED_TRACE("spread " + std::to_string(spread));
+    EvalRequest req;
+    req.X_OH = HandPose(-kZ, kX, Eigen::Vector3d(0, 0, 0.05 + kPalmFace + 0.01));
+    req.spread = spread;
+    const EvalResult r = Evaluate(model, data, req);
+    ASSERT_EQ(r.status, EvalStatus::kGrasped);
+    for (auto [a, b] : SelfCollisions(model, data, r.joint_values))
+      ADD_FAILURE() << model.hand().links()[a].name << " overlaps " << model.hand().links()[b].name;
+    EXPECT_EQ(MaxPenetration(model, data, r.X_OH, r.joint_values), 0.0);
+    ExpectLimitsRespected(model.hand(), r);
+    for (const FingerOutcome& f : r.fingers) EXPECT_NE(f.stop, FingerStop::kNotMoved);
+    std::printf("[ rod, spread %3.0f deg ] fingers at %.1f %.1f %.1f deg (%s %s %s), %zu contacts\n", spread / kDeg,
+                r.fingers[0].value / kDeg, r.fingers[1].value / kDeg, r.fingers[2].value / kDeg,
+                std::string(ToString(r.fingers[0].stop)).c_str(), std::string(ToString(r.fingers[1].stop)).c_str(),
+                std::string(ToString(r.fingers[2].stop)).c_str(), r.contacts.size());
+  }
+}
+
 TEST(SimTest, StopsWithinHalfTheThresholdOfContact) {
   const Case c = BoxCase();
   SimModel model(Barrett(), c.make());
@@ -501,6 +525,10 @@ TEST(SimTest, RequestSettingsChangeTheSimulation) {
   ASSERT_TRUE(vol.volume.has_value());
   EXPECT_GT(*vol.volume, 0.0);
   EXPECT_DOUBLE_EQ(vol.epsilon, preset.epsilon);
+  // The qhull reference agrees with the fast ε on the simulated contacts.
+  req.compute_volume = false;
+  req.quality_method = quality::Method::kQhull;
+  EXPECT_NEAR(Evaluate(model, data, req).epsilon, preset.epsilon, 1e-9);
 }
 
 }  // namespace

@@ -1,0 +1,125 @@
+// dtgrasp evaluate MESH --pose x,y,z,qw,qx,qy,qz [--spread-deg 60] [--units mm] [--json]
+
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "archive/archive.h"
+#include "archive/grasp.h"
+#include "commands.h"
+#include "geometry/mesh_io.h"
+#include "hand/hand_model.h"
+#include "hand_file.h"
+#include "sim/sim.h"
+
+namespace dtgrasp::cli {
+
+namespace {
+
+struct EvaluateOptions {
+  std::string mesh;
+  std::string units = "m";
+  std::vector<double> pose;
+  double spread_deg = std::nan("");
+  double mu = 1.0;
+  std::string hand;
+  bool volume = false;
+  bool json = false;
+};
+
+Eigen::Isometry3d PoseFromList(const std::vector<double>& v) {
+  if (v.size() != 7) {
+    throw std::invalid_argument("--pose needs 7 numbers x,y,z,qw,qx,qy,qz (metres, unit quaternion), got " +
+                                std::to_string(v.size()));
+  }
+  for (double x : v)
+    if (!std::isfinite(x)) throw std::invalid_argument("--pose has a non-finite number");
+  Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
+  if (std::abs(q.norm() - 1.0) > 1e-3) {
+    throw std::invalid_argument("--pose quaternion (qw,qx,qy,qz) has norm " + std::to_string(q.norm()) +
+                                ", not 1");
+  }
+  q.normalize();
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = q.toRotationMatrix();
+  X.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+  return X;
+}
+
+std::string Vec(const Eigen::Vector3d& v) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(4) << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+  return s.str();
+}
+
+void PrintText(const sim::SimModel& model, const sim::EvalResult& r, std::ostream& out) {
+  out << "status        " << sim::ToString(r.status) << "\n";
+  if (r.status != sim::EvalStatus::kGrasped) return;
+  const Eigen::Quaterniond q(r.X_OH.rotation());
+  out << "final pose    p " << Vec(r.X_OH.translation()) << " m  q (" << std::setprecision(5) << q.w() << ", "
+      << q.x() << ", " << q.y() << ", " << q.z() << ")  after " << std::setprecision(4) << r.approach_distance
+      << " m of approach\n";
+  out << "joints (deg) ";
+  const auto& joints = model.hand().joints();
+  for (std::size_t j = 0; j < r.joint_values.size(); ++j) {
+    if (joints[j].type == hand::JointType::kFixed) continue;
+    out << " " << joints[j].name << "=" << std::fixed << std::setprecision(1) << r.joint_values[j] * 180.0 / M_PI;
+  }
+  out.unsetf(std::ios::floatfield);
+  out << "\ncontacts      " << r.contacts.size() << "\n";
+  for (const auto& c : r.contacts) {
+    out << "  " << std::left << std::setw(14) << c.link_name << std::right << " p_OC " << Vec(c.p_OC) << "  nhat_OC "
+        << Vec(c.nhat_OC) << "\n";
+  }
+  out << "epsilon       " << std::setprecision(4) << r.epsilon << (r.force_closure ? "  (force closure)" : "  (not force closure)")
+      << "\n";
+  if (r.volume) out << "volume        " << *r.volume << "\n";
+}
+
+}  // namespace
+
+void RegisterEvaluate(CLI::App& app) {
+  auto opts = std::make_shared<EvaluateOptions>();
+  CLI::App* cmd = app.add_subcommand("evaluate", "Simulate one grasp of the hand on a mesh and print its contacts and quality");
+  cmd->add_option("mesh", opts->mesh, "Mesh file (any format assimp reads)")->required();
+  cmd->add_option("--pose", opts->pose,
+                  "Start pose X_OH of the hand in the object frame: x,y,z (m),qw,qx,qy,qz; the hand approaches "
+                  "along its +z")
+      ->required()
+      ->delimiter(',')
+      ->expected(7);
+  cmd->add_option("--spread-deg", opts->spread_deg, "Spread of the fingers, degrees (default: the hand's preset, 60)");
+  cmd->add_option("--units", opts->units, "Length unit of the mesh file (the pose is always in metres)")
+      ->check(CLI::IsMember({"m", "cm", "mm", "in"}))
+      ->default_val("m");
+  cmd->add_option("--mu", opts->mu, "Friction coefficient for the quality (rubber on plastic: 1.0)")->default_val(1.0);
+  cmd->add_option("--hand", opts->hand, "Hand grasp config (YAML); default the Barrett hand");
+  cmd->add_flag("--volume", opts->volume, "Also compute the grasp wrench space volume");
+  cmd->add_flag("--json", opts->json, "Print the result as JSON (the archive's GraspResult)");
+  cmd->callback([opts]() {
+    geometry::LoadOptions load;
+    load.unit = geometry::ParseLengthUnit(opts->units);
+    geometry::LoadedMesh loaded = geometry::LoadMesh(opts->mesh, load);
+    auto hand = std::make_shared<const hand::HandModel>(
+        hand::HandModel::Load(opts->hand.empty() ? DefaultHandFile() : std::filesystem::path(opts->hand)));
+    const sim::SimModel model(hand, std::move(loaded.mesh));
+    sim::SimData data(model);
+    sim::EvalRequest request;
+    request.X_OH = PoseFromList(opts->pose);
+    if (!std::isnan(opts->spread_deg)) request.spread = opts->spread_deg * M_PI / 180.0;
+    request.mu = opts->mu;
+    request.compute_volume = opts->volume;
+    const sim::EvalResult result = sim::Evaluate(model, data, request);
+    if (opts->json) {
+      std::cout << archive::ToJson(archive::ToProto(model, request, result));
+    } else {
+      PrintText(model, result, std::cout);
+    }
+  });
+}
+
+}  // namespace dtgrasp::cli
