@@ -2,20 +2,28 @@
 //   1. LM fit time at 1k, 4k, 16k, 64k points and the ratios (linear growth expected).
 //   2. Our Levenberg–Marquardt against bounded NLopt algorithms on the same normalised
 //      problems, from the same three initial guesses: time and accuracy.
+//   3. Decomposition (n = 6) of every procedural object, of assimp's Wuson and spider,
+//      and of a 100k-triangle mesh (the mug, subdivided): time, fits, errors.
 //
-// Usage: superquadric_bench [--quick]   (one thread; run on an idle machine)
+// Times are this thread's CPU time (clock_gettime(CLOCK_THREAD_CPUTIME_ID)), so a busy
+// machine inflates them less than wall time would; everything runs on one thread.
+// Usage: superquadric_bench [--quick]
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <string>
 #include <vector>
 
 #include <nlopt.hpp>
 
+#include "geometry/mesh_io.h"
 #include "math/rng.h"
+#include "objects/procedural.h"
+#include "superquadric/decomposition.h"
 #include "superquadric/fit.h"
 #include "superquadric/radial_distance.h"
 #include "superquadric/superquadric.h"
@@ -24,9 +32,17 @@ namespace {
 
 using namespace dtgrasp;
 using namespace dtgrasp::superquadric;
-using Clock = std::chrono::steady_clock;
+// This thread's CPU time.
+struct Clock {
+  using time_point = double;
+  static double now() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+};
 
-double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
+double Seconds(Clock::time_point since) { return Clock::now() - since; }
 
 Superquadric RandomSuperquadric(math::Rng& rng) {
   Superquadric sq;
@@ -253,11 +269,71 @@ void BenchNlopt(bool quick) {
   }
 }
 
+// ---- 3. decomposition ----------------------------------------------------------------------
+
+// Splits every triangle into four at its edge midpoints (shared midpoints, so the mesh
+// stays closed).
+geometry::TriangleMesh Subdivide(const geometry::TriangleMesh& in) {
+  geometry::TriangleMesh out;
+  out.vertices = in.vertices;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> midpoint;
+  const auto mid = [&](std::uint32_t a, std::uint32_t b) {
+    const auto key = std::minmax(a, b);
+    const auto it = midpoint.find(key);
+    if (it != midpoint.end()) return it->second;
+    out.vertices.push_back(0.5 * (in.vertices[a] + in.vertices[b]));
+    const auto id = static_cast<std::uint32_t>(out.vertices.size() - 1);
+    midpoint.emplace(key, id);
+    return id;
+  };
+  for (const geometry::Triangle& t : in.triangles) {
+    const std::uint32_t ab = mid(t[0], t[1]), bc = mid(t[1], t[2]), ca = mid(t[2], t[0]);
+    out.triangles.push_back({t[0], ab, ca});
+    out.triangles.push_back({t[1], bc, ab});
+    out.triangles.push_back({t[2], ca, bc});
+    out.triangles.push_back({ab, bc, ca});
+  }
+  return out;
+}
+
+void BenchDecomposition(bool quick) {
+  std::printf("\n== Decomposition, n = 6, default DecompositionConfig (%zu sampled points)\n",
+              DecompositionConfig{}.sample_points);
+  std::printf("%-22s %10s %10s %8s %7s %9s %10s %10s\n", "object", "triangles", "ms", "parts", "fits",
+              "ms/fit", "root err", "worst leaf");
+  std::vector<std::pair<std::string, geometry::TriangleMesh>> meshes;
+  for (const std::string& name : objects::ObjectNames()) meshes.emplace_back(name, objects::MakeObject(name));
+  for (const char* file : {"/usr/share/assimp/models/OFF/Wuson.off", "/usr/share/assimp/models/OBJ/spider.obj"}) {
+    try {
+      meshes.emplace_back(std::string(file).substr(std::string(file).rfind('/') + 1), geometry::LoadMesh(file).mesh);
+    } catch (const std::exception& e) {
+      std::printf("(skipping %s: %s)\n", file, e.what());
+    }
+  }
+  geometry::TriangleMesh big = objects::MakeObject("mug");
+  while (big.triangles.size() < 100000) big = Subdivide(big);
+  meshes.emplace_back("mug subdivided", std::move(big));
+  const int repeats = quick ? 1 : 3;
+  for (const auto& [name, mesh] : meshes) {
+    DecompositionTree tree;
+    const Clock::time_point t0 = Clock::now();
+    for (int k = 0; k < repeats; ++k) tree = DecomposeMesh(mesh);
+    const double seconds = Seconds(t0) / repeats;
+    double worst = 0.0;
+    for (int id : tree.Leaves()) worst = std::max(worst, tree.nodes[static_cast<std::size_t>(id)].fit_error);
+    std::printf("%-22s %10zu %10.1f %8zu %7zu %9.3f %10.4f %10.4f\n", name.c_str(), mesh.triangles.size(),
+                1e3 * seconds, tree.stats.split_parts, tree.stats.fits,
+                1e3 * seconds / static_cast<double>(tree.stats.fits), tree.root().fit_error, worst);
+  }
+  std::printf("(parts: after the split phase; errors: RMS radial distance / object diagonal)\n");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
   BenchScaling(quick);
   BenchNlopt(quick);
+  BenchDecomposition(quick);
   return 0;
 }

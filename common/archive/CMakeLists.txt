@@ -6,7 +6,8 @@ add_library(dtgrasp_archive
   cache.cpp
   tree.cpp
   grasp.cpp
+  plan.cpp
 )
 add_library(dtgrasp::archive ALIAS dtgrasp_archive)
 target_include_directories(dtgrasp_archive PUBLIC ${PROJECT_SOURCE_DIR}/common)
-target_link_libraries(dtgrasp_archive PUBLIC dtgrasp::archive_proto dtgrasp::geometry dtgrasp::superquadric dtgrasp::sim)
+target_link_libraries(dtgrasp_archive PUBLIC dtgrasp::archive_proto dtgrasp::geometry dtgrasp::superquadric dtgrasp::sim dtgrasp::planner)

@@ -9,6 +9,8 @@ GraspResult ToProto(const sim::SimModel& model, const sim::EvalRequest& request,
   out.set_status(std::string(sim::ToString(result.status)));
   ToProto(request.X_OH, out.mutable_x_oh_start());
   ToProto(result.X_OH, out.mutable_x_oh());
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) out.add_r_oh_start(request.X_OH.linear()(r, c));
   out.set_approach_distance(result.approach_distance);
   out.set_spread(request.spread.value_or(model.hand().settings().spread_preset));
   const auto& joints = model.hand().joints();

@@ -23,6 +23,32 @@ superquadric::Superquadric FromProto(const Superquadric& sq) {
   return out;
 }
 
+namespace {
+
+void ToProto(const superquadric::FitConfig& c, FitParams* p) {
+  p->set_max_iterations(static_cast<std::uint32_t>(c.max_iterations));
+  p->set_function_tolerance(c.function_tolerance);
+  p->set_step_tolerance(c.step_tolerance);
+  p->set_rms_tolerance(c.rms_tolerance);
+  p->set_initial_damping(c.initial_damping);
+  p->set_try_all_axes(c.try_all_axes);
+  p->set_screening_iterations(static_cast<std::uint32_t>(c.screening_iterations));
+}
+
+superquadric::FitConfig FromProto(const FitParams& p) {
+  superquadric::FitConfig c;
+  c.max_iterations = static_cast<int>(p.max_iterations());
+  c.function_tolerance = p.function_tolerance();
+  c.step_tolerance = p.step_tolerance();
+  c.rms_tolerance = p.rms_tolerance();
+  c.initial_damping = p.initial_damping();
+  c.try_all_axes = p.try_all_axes();
+  c.screening_iterations = static_cast<int>(p.screening_iterations());
+  return c;
+}
+
+}  // namespace
+
 DecompositionParams ToProto(const superquadric::DecompositionConfig& c) {
   DecompositionParams p;
   p.set_leaves(static_cast<std::uint32_t>(c.leaves));
@@ -32,11 +58,9 @@ DecompositionParams ToProto(const superquadric::DecompositionConfig& c) {
   p.set_max_fit_points(static_cast<std::uint32_t>(c.max_fit_points));
   p.set_sample_points(static_cast<std::uint32_t>(c.sample_points));
   p.set_seed(c.seed);
-  p.set_fit_max_iterations(static_cast<std::uint32_t>(c.fit.max_iterations));
-  p.set_fit_function_tolerance(c.fit.function_tolerance);
-  p.set_fit_step_tolerance(c.fit.step_tolerance);
-  p.set_fit_initial_damping(c.fit.initial_damping);
-  p.set_fit_try_all_axes(c.fit.try_all_axes);
+  ToProto(c.fit, p.mutable_fit());
+  ToProto(c.node_fit, p.mutable_node_fit());
+  p.set_max_node_fit_points(static_cast<std::uint32_t>(c.max_node_fit_points));
   return p;
 }
 
@@ -49,11 +73,9 @@ superquadric::DecompositionConfig FromProto(const DecompositionParams& p) {
   c.max_fit_points = p.max_fit_points();
   c.sample_points = p.sample_points();
   c.seed = p.seed();
-  c.fit.max_iterations = static_cast<int>(p.fit_max_iterations());
-  c.fit.function_tolerance = p.fit_function_tolerance();
-  c.fit.step_tolerance = p.fit_step_tolerance();
-  c.fit.initial_damping = p.fit_initial_damping();
-  c.fit.try_all_axes = p.fit_try_all_axes();
+  c.fit = FromProto(p.fit());
+  c.node_fit = FromProto(p.node_fit());
+  c.max_node_fit_points = p.max_node_fit_points();
   c.Validate();
   return c;
 }
@@ -125,10 +147,14 @@ superquadric::DecompositionTree FromProto(const DecompositionTree& in) {
   return tree;
 }
 
+// Bumped whenever the decomposition algorithm changes what it computes for the same mesh
+// and parameters, so that caches never serve a tree of an older algorithm.
+constexpr const char* kDecompositionVersion = "decomposition/v2";
+
 std::string DecompositionKey(const geometry::TriangleMesh& mesh, const superquadric::DecompositionConfig& config) {
   std::string params;
   ToProto(config).SerializeToString(&params);  // proto3 scalars: deterministic bytes
-  return ContentHasher().Add(std::string_view("decomposition/v1")).Add(mesh).Add(params).Hex();
+  return ContentHasher().Add(std::string_view(kDecompositionVersion)).Add(mesh).Add(params).Hex();
 }
 
 CachedDecomposition DecomposeCached(const geometry::TriangleMesh& mesh, const superquadric::DecompositionConfig& config,

@@ -4,10 +4,11 @@ find_package(yaml-cpp REQUIRED)
 
 add_library(dtgrasp_hand
   hand_model.cpp
+  hand_mesh.cpp
 )
 add_library(dtgrasp::hand ALIAS dtgrasp_hand)
 target_include_directories(dtgrasp_hand PUBLIC ${PROJECT_SOURCE_DIR}/common)
 target_link_libraries(dtgrasp_hand
-  PUBLIC Eigen3::Eigen
-  PRIVATE PkgConfig::URDFDOM yaml-cpp)
+  PUBLIC Eigen3::Eigen dtgrasp::geometry
+  PRIVATE PkgConfig::URDFDOM yaml-cpp dtgrasp::objects)
 target_compile_definitions(dtgrasp_hand PRIVATE DTGRASP_HANDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}/hands")

@@ -1,8 +1,6 @@
 #include "superquadric/decomposition.h"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -17,6 +15,7 @@
 #include <nanoflann.hpp>
 
 #include "geometry/sampling.h"
+#include "superquadric/radial_distance.h"
 
 namespace dtgrasp::superquadric {
 
@@ -43,21 +42,29 @@ struct PartFit {
   FitStatus status = FitStatus::kConverged;
 };
 
+// Sum of squared radial distances of a part's points to its superquadric, in units of
+// the object's diagonal squared: the merge score of a union and, for two parts, a lower
+// bound on the score of their union (the union's superquadric fits each part no better
+// than the part's own).
+double SquaredError(const PartFit& fit, std::size_t points) {
+  return fit.error * fit.error * static_cast<double>(points);
+}
+
 class Fitter {
  public:
-  Fitter(std::span<const Eigen::Vector3d> points, const DecompositionConfig& config, double object_diagonal)
-      : points_(points), config_(config), diagonal_(object_diagonal) {}
+  Fitter(std::span<const Eigen::Vector3d> points, const FitConfig& config, std::size_t max_points, double object_diagonal)
+      : points_(points), config_(config), max_points_(max_points), diagonal_(object_diagonal) {}
 
   PartFit Fit(const Indices& idx) {
     ++fits_;
     // An evenly strided subset of at most max_fit_points (idx is ascending, so the subset
     // is spread over the whole part when the sampling was random).
-    const std::size_t m = std::min(idx.size(), config_.max_fit_points);
+    const std::size_t m = std::min(idx.size(), max_points_);
     scratch_.resize(m);
     for (std::size_t i = 0; i < m; ++i) scratch_[i] = points_[idx[i * idx.size() / m]];
     PartFit out;
     try {
-      const FitResult fit = FitSuperquadric(scratch_, config_.fit);
+      const FitResult fit = FitSuperquadric(scratch_, config_);
       iterations_ += static_cast<std::size_t>(fit.total_iterations);
       fit_points_ += m;
       out.superquadric = fit.superquadric;
@@ -66,9 +73,12 @@ class Fitter {
       // A flat (coplanar) part cannot be fitted: a thin box over its extent stands in.
       out.superquadric = FlatBox(scratch_);
     }
+    const Eigen::Isometry3d X_SO = out.superquadric.X_OS.inverse(Eigen::Isometry);
+    const Eigen::Vector3d& a = out.superquadric.a;
+    const Eigen::Vector3d log_a = a.array().log().matrix();
     double sum = 0.0;
     for (std::uint32_t i : idx) {
-      const double r = out.superquadric.SignedRadialDistance(points_[i]);
+      const double r = internal::EvaluateRadial(X_SO * points_[i], a, log_a, out.superquadric.e1, out.superquadric.e2).r;
       sum += r * r;
     }
     out.rms = std::sqrt(sum / static_cast<double>(idx.size()));
@@ -102,7 +112,8 @@ class Fitter {
   }
 
   std::span<const Eigen::Vector3d> points_;
-  const DecompositionConfig& config_;
+  const FitConfig& config_;
+  std::size_t max_points_;
   double diagonal_;
   std::vector<Eigen::Vector3d> scratch_;
   std::size_t fits_ = 0;
@@ -132,6 +143,8 @@ struct Part {
   PartFit fit;
   bool alive = true;
 };
+
+double SquaredError(const Part& part) { return SquaredError(part.fit, part.idx.size()); }
 
 bool CanSplit(std::span<const Eigen::Vector3d> points, const Indices& idx, std::size_t min_points,
               std::pair<Indices, Indices>* halves) {
@@ -200,13 +213,6 @@ std::vector<std::vector<double>> PartDistances(std::span<const Eigen::Vector3d> 
   return d;
 }
 
-double MergeScore(const PartFit& u, const Part& p, const Part& q) {
-  static const int mode = std::getenv("SQ_MERGE") ? std::atoi(std::getenv("SQ_MERGE")) : 0;
-  const double n = static_cast<double>(p.idx.size() + q.idx.size());
-  if (mode == 0) return u.error;
-  if (mode == 1) return u.error * u.error * n;
-  return u.error * u.error * n - p.fit.error * p.fit.error * static_cast<double>(p.idx.size()) - q.fit.error * q.fit.error * static_cast<double>(q.idx.size());
-}
 
 Indices Union(const Indices& a, const Indices& b) {
   Indices u(a.size() + b.size());
@@ -225,7 +231,9 @@ void DecompositionConfig::Validate() const {
   if (!(sample_points >= 100 && sample_points <= 1'000'000)) {
     ThrowConfig("sample_points", static_cast<double>(sample_points), "[100, 1000000]");
   }
+  if (max_node_fit_points < 11) ThrowConfig("max_node_fit_points", static_cast<double>(max_node_fit_points), ">= 11");
   fit.Validate();
+  node_fit.Validate();
 }
 
 std::vector<int> DecompositionTree::NodesOfLevel(int level) const {
@@ -307,15 +315,15 @@ DecompositionTree Decompose(std::span<const Eigen::Vector3d> points_O, const Dec
   config.Validate();
   const std::size_t n_points = points_O.size();
   const std::size_t n_leaves = static_cast<std::size_t>(config.leaves);
-  if (n_points < n_leaves * config.min_part_points || n_points < 11) {
+  const std::size_t needed = std::max<std::size_t>(11, n_leaves * config.min_part_points);
+  if (n_points < needed) {
     throw std::invalid_argument("decomposition into " + std::to_string(n_leaves) + " leaves of at least " +
                                 std::to_string(config.min_part_points) + " points needs at least " +
-                                std::to_string(std::max<std::size_t>(11, n_leaves * config.min_part_points)) +
-                                " points, got " + std::to_string(n_points));
+                                std::to_string(needed) + " points, got " + std::to_string(n_points));
   }
   if (n_points > std::numeric_limits<std::uint32_t>::max()) throw std::invalid_argument("decomposition: too many points");
   try {
-    internal::FitProblem check(points_O);  // non-finite, coincident, collinear, coplanar
+    const internal::FitProblem check(points_O);  // non-finite, coincident, collinear, coplanar
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("decomposition: ") + e.what());
   }
@@ -326,7 +334,7 @@ DecompositionTree Decompose(std::span<const Eigen::Vector3d> points_O, const Dec
   tree.object_diagonal = box.diagonal().norm();
   tree.leaves = config.leaves;
   const std::span<const Eigen::Vector3d> points(tree.points);
-  Fitter fitter(points, config, tree.object_diagonal);
+  Fitter fitter(points, config.fit, config.max_fit_points, tree.object_diagonal);
 
   // Split phase.
   std::vector<Part> parts;
@@ -337,28 +345,18 @@ DecompositionTree Decompose(std::span<const Eigen::Vector3d> points_O, const Dec
     SplitRecursively(points, std::move(all), std::move(fit), config, fitter, parts);
   }
   tree.stats.split_parts = parts.size();
-  if (std::getenv("SQ_DEBUG")) {  // DEBUG-REMOVE
-    for (std::size_t i = 0; i < parts.size(); ++i) {
-      std::size_t h = 0; Eigen::Vector3d c = Eigen::Vector3d::Zero();
-      for (auto j : parts[i].idx) { h += std::hypot(points[j].x(), points[j].y()) > 0.0405; c += points[j]; }
-      c /= parts[i].idx.size();
-      std::fprintf(stderr, "part %zu n %zu handle %zu err %.4f c (%.0f %.0f %.0f)\n", i, parts[i].idx.size(), h, parts[i].fit.error, 1e3*c.x(), 1e3*c.y(), 1e3*c.z());
-    }
-  }
-  // Fewer parts than leaves: split the part with the largest squared error sum further.
+  // Fewer parts than leaves: split the part with the largest squared error further.
   while (parts.size() < n_leaves) {
-    int worst = -1;
-    double worst_sse = -1.0;
+    std::size_t worst = parts.size();
     std::pair<Indices, Indices> halves, worst_halves;
     for (std::size_t i = 0; i < parts.size(); ++i) {
-      const double sse = parts[i].fit.rms * parts[i].fit.rms * static_cast<double>(parts[i].idx.size());
-      if (sse > worst_sse && CanSplit(points, parts[i].idx, config.min_part_points, &halves)) {
-        worst = static_cast<int>(i);
-        worst_sse = sse;
+      if ((worst == parts.size() || SquaredError(parts[i]) > SquaredError(parts[worst])) &&
+          CanSplit(points, parts[i].idx, config.min_part_points, &halves)) {
+        worst = i;
         worst_halves = std::move(halves);
       }
     }
-    if (worst < 0) {
+    if (worst == parts.size()) {
       throw std::invalid_argument("decomposition: cannot split " + std::to_string(n_points) + " points into " +
                                   std::to_string(n_leaves) + " parts of at least " +
                                   std::to_string(config.min_part_points) + " points");
@@ -366,108 +364,105 @@ DecompositionTree Decompose(std::span<const Eigen::Vector3d> points_O, const Dec
     Part first{std::move(worst_halves.first), {}, true}, second{std::move(worst_halves.second), {}, true};
     first.fit = fitter.Fit(first.idx);
     second.fit = fitter.Fit(second.idx);
-    parts[static_cast<std::size_t>(worst)] = std::move(first);
-    parts.insert(parts.begin() + worst + 1, std::move(second));
+    parts[worst] = std::move(first);
+    parts.insert(parts.begin() + static_cast<std::ptrdiff_t>(worst) + 1, std::move(second));
     ++tree.stats.extra_splits;
   }
 
-  // Merge phase: greedy, best-fitting union of neighbouring parts first.
+  // Merge phase: repeatedly merge the neighbouring pair whose union fits best (smallest
+  // squared error). Each part's neighbours are its k nearest parts by point-set distance;
+  // the distance of a union to any part is the smaller of its halves' distances.
   std::vector<std::vector<double>> distance = PartDistances(points, parts);
   struct Merge {
-    int merged, a, b;
+    std::size_t merged, a, b;
   };
   std::vector<Merge> merges;
-  std::map<std::pair<int, int>, PartFit> pair_fits;
+  std::map<std::pair<std::size_t, std::size_t>, PartFit> union_fits;  // cache, by part ids
   const std::size_t k = static_cast<std::size_t>(config.neighbours);
-  for (;;) {
-    std::vector<int> alive;
-    for (std::size_t i = 0; i < parts.size(); ++i) {
-      if (parts[i].alive) alive.push_back(static_cast<int>(i));
+  std::size_t alive = parts.size();
+  while (alive > 1) {
+    // Candidate pairs, each with its lower bound: the parts' own squared errors.
+    std::set<std::pair<std::size_t, std::size_t>> pairs;
+    for (std::size_t p = 0; p < parts.size(); ++p) {
+      if (!parts[p].alive) continue;
+      std::vector<std::pair<double, std::size_t>> near;
+      for (std::size_t q = 0; q < parts.size(); ++q) {
+        if (q != p && parts[q].alive) near.emplace_back(distance[p][q], q);
+      }
+      const std::size_t take = std::min(k, near.size());
+      std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(take), near.end());
+      for (std::size_t j = 0; j < take; ++j) pairs.insert({std::min(p, near[j].second), std::max(p, near[j].second)});
     }
-    if (alive.size() == 1) break;
-    std::set<std::pair<int, int>> candidates;
-    for (int p : alive) {
-      std::vector<std::pair<double, int>> near;
-      for (int q : alive) {
-        if (q != p) near.emplace_back(distance[static_cast<std::size_t>(p)][static_cast<std::size_t>(q)], q);
-      }
-      std::sort(near.begin(), near.end());
-      for (std::size_t j = 0; j < std::min(k, near.size()); ++j) {
-        candidates.insert({std::min(p, near[j].second), std::max(p, near[j].second)});
-      }
-    }
-    std::pair<int, int> best{-1, -1};
-    double best_error = std::numeric_limits<double>::infinity();
-    for (const auto& pair : candidates) {
-      auto it = pair_fits.find(pair);
-      if (it == pair_fits.end()) {
-        const Indices u = Union(parts[static_cast<std::size_t>(pair.first)].idx, parts[static_cast<std::size_t>(pair.second)].idx);
-        it = pair_fits.emplace(pair, fitter.Fit(u)).first;
-      }
-      const double score = MergeScore(it->second, parts[static_cast<std::size_t>(pair.first)], parts[static_cast<std::size_t>(pair.second)]);
-      if (score < best_error || best.first < 0) {  // ties: the first (lowest ids) pair
-        best_error = score;
-        best = pair;
+    std::vector<std::pair<double, std::pair<std::size_t, std::size_t>>> bounded;
+    for (const auto& pq : pairs) bounded.push_back({SquaredError(parts[pq.first]) + SquaredError(parts[pq.second]), pq});
+    std::sort(bounded.begin(), bounded.end());
+    // Fit unions in order of their bound until no remaining bound can beat the best.
+    std::pair<std::size_t, std::size_t> best{};
+    double best_score = std::numeric_limits<double>::infinity();
+    for (const auto& [bound, pq] : bounded) {
+      if (bound >= best_score) break;
+      auto it = union_fits.find(pq);
+      if (it == union_fits.end()) it = union_fits.emplace(pq, fitter.Fit(Union(parts[pq.first].idx, parts[pq.second].idx))).first;
+      const double score = SquaredError(it->second, parts[pq.first].idx.size() + parts[pq.second].idx.size());
+      if (score < best_score || (score == best_score && pq < best)) {
+        best_score = score;
+        best = pq;
       }
     }
     const auto [a, b] = best;
-    Part merged{Union(parts[static_cast<std::size_t>(a)].idx, parts[static_cast<std::size_t>(b)].idx), pair_fits.at(best), true};
-    parts[static_cast<std::size_t>(a)].alive = parts[static_cast<std::size_t>(b)].alive = false;
-    const int id = static_cast<int>(parts.size());
-    parts.push_back(std::move(merged));
-    for (auto& row : distance) row.push_back(std::numeric_limits<double>::infinity());
-    distance.emplace_back(parts.size(), std::numeric_limits<double>::infinity());
-    for (int q = 0; q < id; ++q) {
-      const double d = std::min(distance[static_cast<std::size_t>(a)][static_cast<std::size_t>(q)],
-                                distance[static_cast<std::size_t>(b)][static_cast<std::size_t>(q)]);
-      distance[static_cast<std::size_t>(id)][static_cast<std::size_t>(q)] = distance[static_cast<std::size_t>(q)][static_cast<std::size_t>(id)] = d;
-    }
-    distance[static_cast<std::size_t>(id)][static_cast<std::size_t>(id)] = 0.0;
-    for (auto it = pair_fits.begin(); it != pair_fits.end();) {
-      it = (it->first.first == a || it->first.first == b || it->first.second == a || it->first.second == b) ? pair_fits.erase(it)
-                                                                                                              : std::next(it);
-    }
+    const std::size_t id = parts.size();
+    parts.push_back(Part{Union(parts[a].idx, parts[b].idx), union_fits.at(best), true});
+    parts[a].alive = parts[b].alive = false;
+    --alive;
+    for (auto& row : distance) row.push_back(0.0);
+    distance.emplace_back(parts.size(), 0.0);
+    for (std::size_t q = 0; q < id; ++q) distance[id][q] = distance[q][id] = std::min(distance[a][q], distance[b][q]);
+    std::erase_if(union_fits, [&](const auto& entry) {
+      const auto& [x, y] = entry.first;
+      return x == a || x == b || y == a || y == b;
+    });
     merges.push_back({id, a, b});
   }
 
-  // The tree: the last n - 1 merges, undone from the top.
-  const int root_part = merges.empty() ? 0 : merges.back().merged;
+  // The tree: the last n - 1 merges, undone from the top. The root is node 0; undoing
+  // merge k (k = 1 .. n-1, from the last) gives nodes 2k - 1 and 2k (larger part first).
+  const std::size_t n_nodes = 2 * n_leaves - 1;
+  std::vector<std::size_t> part_of_node(n_nodes);
   std::vector<int> node_of(parts.size(), -1);
-  std::vector<int> part_of_node(2 * n_leaves - 1, -1);
-  tree.nodes.resize(2 * n_leaves - 1);
-  node_of[static_cast<std::size_t>(root_part)] = 0;
-  part_of_node[0] = root_part;
-  tree.nodes[0].level = 1;
+  part_of_node[0] = merges.empty() ? 0 : merges.back().merged;
+  node_of[part_of_node[0]] = 0;
+  tree.nodes.resize(n_nodes);
   for (std::size_t undo = 1; undo < n_leaves; ++undo) {
     const Merge& m = merges[merges.size() - undo];
-    int first = m.a, second = m.b;
-    const std::size_t size_a = parts[static_cast<std::size_t>(m.a)].idx.size(), size_b = parts[static_cast<std::size_t>(m.b)].idx.size();
-    if (size_b > size_a) std::swap(first, second);
-    const int parent = node_of[static_cast<std::size_t>(m.merged)];
-    const int ids[2] = {static_cast<int>(2 * undo - 1), static_cast<int>(2 * undo)};
-    node_of[static_cast<std::size_t>(first)] = ids[0];
-    node_of[static_cast<std::size_t>(second)] = ids[1];
-    part_of_node[static_cast<std::size_t>(ids[0])] = first;
-    part_of_node[static_cast<std::size_t>(ids[1])] = second;
-    tree.nodes[static_cast<std::size_t>(parent)].children = {ids[0], ids[1]};
-    for (int id : ids) {
+    const bool a_first = parts[m.a].idx.size() >= parts[m.b].idx.size();
+    const std::size_t children[2] = {a_first ? m.a : m.b, a_first ? m.b : m.a};
+    const int parent = node_of[m.merged];
+    for (int c = 0; c < 2; ++c) {
+      const int id = static_cast<int>(2 * undo - 1) + c;
+      part_of_node[static_cast<std::size_t>(id)] = children[c];
+      node_of[children[c]] = id;
+      tree.nodes[static_cast<std::size_t>(parent)].children[static_cast<std::size_t>(c)] = id;
       tree.nodes[static_cast<std::size_t>(id)].parent = parent;
       tree.nodes[static_cast<std::size_t>(id)].level = static_cast<int>(undo) + 1;
     }
   }
-  for (std::size_t i = 0; i < tree.nodes.size(); ++i) {
+  // Each node's superquadric: refitted to (up to max_node_fit_points of) its points with
+  // node_fit, error measured on all of them.
+  Fitter node_fitter(points, config.node_fit, config.max_node_fit_points, tree.object_diagonal);
+  for (std::size_t i = 0; i < n_nodes; ++i) {
     DecompositionNode& node = tree.nodes[i];
-    Part& part = parts[static_cast<std::size_t>(part_of_node[i])];
+    Part& part = parts[part_of_node[i]];
+    const PartFit fit = node_fitter.Fit(part.idx);
     node.id = static_cast<int>(i);
-    node.superquadric = part.fit.superquadric;
-    node.fit_error = part.fit.error;
-    node.rms_distance = part.fit.rms;
-    node.fit_status = part.fit.status;
+    node.superquadric = fit.superquadric;
+    node.fit_error = fit.error;
+    node.rms_distance = fit.rms;
+    node.fit_status = fit.status;
     node.point_indices = std::move(part.idx);
   }
-  tree.stats.fits = fitter.fits();
-  tree.stats.fit_iterations = fitter.iterations();
-  tree.stats.fit_points = fitter.fit_points();
+  tree.stats.fits = fitter.fits() + node_fitter.fits();
+  tree.stats.fit_iterations = fitter.iterations() + node_fitter.iterations();
+  tree.stats.fit_points = fitter.fit_points() + node_fitter.fit_points();
   return tree;
 }
 

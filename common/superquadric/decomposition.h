@@ -5,9 +5,12 @@
 // Split: fit one superquadric; while a part's relative fit error is above a threshold,
 // cut it by the plane through its centroid orthogonal to its principal axis. Merge:
 // each part considers its k nearest parts (by the distance between their point sets);
-// repeatedly merge the neighbouring pair whose union fits best. The merge is stopped at
-// exactly n parts (the split goes on, worst part first, if it produced fewer): those are
-// the leaves. Merging continues pairwise to a single root: 2n - 1 nodes.
+// repeatedly merge the neighbouring pair whose union fits best: the smallest sum of
+// squared radial distances of the union's points to the union's superquadric (so small
+// fragments are absorbed before large parts combine). The merge is stopped at exactly n
+// parts (the split goes on, largest squared error first, if it produced fewer): those
+// are the leaves. Merging continues pairwise to a single root: 2n - 1 nodes. Each
+// node's superquadric is finally refitted to its points with the full-accuracy fit.
 //
 // Node ids and levels: the root is node 0, level 1. Undoing the merges from the last
 // one back, the k-th undone merge (k = 1 .. n-1) replaces one node by its two children,
@@ -43,16 +46,28 @@ struct DecompositionConfig {
   double split_threshold = 0.01;
   /// Parts with fewer points than this are never produced by a split; >= 11 (one per
   /// superquadric parameter).
-  std::size_t min_part_points = 40;
-  /// Each fit uses at most this many of the part's points (an evenly strided subset;
-  /// the fit error is measured on all of them); >= 11.
-  std::size_t max_fit_points = 800;
+  std::size_t min_part_points = 20;
+  /// Each fit during split and merge uses at most this many of the part's points (an
+  /// evenly strided subset; the fit error is measured on all of them); >= 11.
+  std::size_t max_fit_points = 300;
+  /// The tree's nodes are refitted at the end with at most this many points; >= 11.
+  std::size_t max_node_fit_points = 2000;
   /// Points sampled from a mesh (DecomposeMesh), area-weighted; range [100, 1e6].
   std::size_t sample_points = 3000;
   /// Seed of the mesh sampling.
   std::uint64_t seed = 1;
-  /// The single-superquadric fit used for every part.
-  FitConfig fit;
+  /// The fits that drive split and merge (hundreds per object): looser tolerances and
+  /// screened initial guesses, since only their errors are compared.
+  FitConfig fit = [] {
+    FitConfig c;
+    c.max_iterations = 30;
+    c.function_tolerance = 1e-4;
+    c.rms_tolerance = 1e-4;
+    c.screening_iterations = 3;
+    return c;
+  }();
+  /// The final fit of each of the 2n - 1 nodes (FitSuperquadric's defaults).
+  FitConfig node_fit;
 
   /// Throws std::invalid_argument naming the first field out of range.
   void Validate() const;

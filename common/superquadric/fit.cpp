@@ -99,10 +99,17 @@ FitProblem::FitProblem(std::span<const Eigen::Vector3d> points_O) {
   }
   scale_ = bbox_diagonal_;
   points_N_.resize(n);
+  x_N_.resize(static_cast<Eigen::Index>(n));
+  y_N_.resize(static_cast<Eigen::Index>(n));
+  z_N_.resize(static_cast<Eigen::Index>(n));
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   for (std::size_t i = 0; i < n; ++i) {
     points_N_[i] = (points_O[i] - centroid_O_) / scale_;
     covariance.noalias() += points_N_[i] * points_N_[i].transpose();
+    const auto k = static_cast<Eigen::Index>(i);
+    x_N_(k) = points_N_[i].x();
+    y_N_(k) = points_N_[i].y();
+    z_N_(k) = points_N_[i].z();
   }
   covariance /= static_cast<double>(n);
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance);
@@ -143,39 +150,94 @@ void FitProblem::Project(FitParams& p) {
   p.e2 = std::clamp(p.e2, kMinExponent, kMaxExponent);
 }
 
-double FitProblem::Cost(const FitParams& params) const {
+// The radial distance and its Jacobian over blocks of points at once (SoA arrays, so
+// Eigen vectorises log/exp); the same formulas as EvaluateRadial in radial_distance.h,
+// which stays the reference (tests compare the two and finite differences).
+double FitProblem::Evaluate(const FitParams& params, Eigen::VectorXd* r_out, Jacobian* J_out) const {
+  using Array = Eigen::ArrayXd;
+  const Eigen::Index n = static_cast<Eigen::Index>(points_N_.size());
+  if (r_out != nullptr) r_out->resize(n);
+  if (J_out != nullptr) J_out->resize(n, kParams);
+  constexpr Eigen::Index kBlock = 256;
+  const Eigen::Matrix3d& R = params.R_NS;  // q = R^T (p - t)
+  const Eigen::Vector3d& t = params.p_NS;
+  const Eigen::Vector3d a = params.a;
+  const Eigen::Vector3d log_a = a.array().log().matrix();
+  const double e1 = params.e1, e2 = params.e2;
+  const double k_uv = 2.0 / e2, k_b1 = e2 / e1, k_b2 = 2.0 / e1;
   double cost = 0.0;
-  const Eigen::Matrix3d R_SN = params.R_NS.transpose();
-  const Eigen::Vector3d log_a = params.a.array().log().matrix();
-  for (const Eigen::Vector3d& p_N : points_N_) {
-    const double r = EvaluateRadial(R_SN * (p_N - params.p_NS), params.a, log_a, params.e1, params.e2).r;
-    cost += r * r;
+  Array qx(kBlock), qy(kBlock), qz(kBlock), n_(kBlock), qx2(kBlock), qy2(kBlock), qz2(kBlock), ns(kBlock);
+  Array u(kBlock), v(kBlock), ex(kBlock), inv(kBlock), A(kBlock), wu(kBlock), wv(kBlock);
+  Array b1(kBlock), b2(kBlock), L(kBlock), w1(kBlock), w2(kBlock), rho(kBlock), r(kBlock);
+  Array gqx(kBlock), gqy(kBlock), gqz(kBlock), tmp(kBlock);
+  for (Eigen::Index i0 = 0; i0 < n; i0 += kBlock) {
+    const Eigen::Index m = std::min(kBlock, n - i0);
+    const auto X = x_N_.segment(i0, m) - t.x(), Y = y_N_.segment(i0, m) - t.y(), Z = z_N_.segment(i0, m) - t.z();
+    qx.head(m) = R(0, 0) * X + R(1, 0) * Y + R(2, 0) * Z;
+    qy.head(m) = R(0, 1) * X + R(1, 1) * Y + R(2, 1) * Z;
+    qz.head(m) = R(0, 2) * X + R(1, 2) * Y + R(2, 2) * Z;
+    n_.head(m) = (qx.head(m).square() + qy.head(m).square() + qz.head(m).square()).sqrt().max(1e-100);
+    tmp.head(m) = 1e-18 * n_.head(m).square();  // delta^2, delta = 1e-9 |q|
+    qx2.head(m) = qx.head(m).square() + tmp.head(m);
+    qy2.head(m) = qy.head(m).square() + tmp.head(m);
+    qz2.head(m) = qz.head(m).square() + tmp.head(m);
+    ns.head(m) = (qx2.head(m) + qy2.head(m) + qz2.head(m)).sqrt();
+    u.head(m) = k_uv * (0.5 * qx2.head(m).log() - log_a.x());
+    v.head(m) = k_uv * (0.5 * qy2.head(m).log() - log_a.y());
+    b2.head(m) = k_b2 * (0.5 * qz2.head(m).log() - log_a.z());
+    // A = lse(u, v) with weights wu, wv.
+    ex.head(m) = (-(u.head(m) - v.head(m)).abs()).exp();
+    inv.head(m) = 1.0 / (1.0 + ex.head(m));
+    A.head(m) = u.head(m).max(v.head(m)) + ex.head(m).log1p();
+    wu.head(m) = (u.head(m) >= v.head(m)).select(inv.head(m), ex.head(m) * inv.head(m));
+    wv.head(m) = (u.head(m) >= v.head(m)).select(ex.head(m) * inv.head(m), inv.head(m));
+    // L = lse(b1, b2) = log F with weights w1, w2.
+    b1.head(m) = k_b1 * A.head(m);
+    ex.head(m) = (-(b1.head(m) - b2.head(m)).abs()).exp();
+    inv.head(m) = 1.0 / (1.0 + ex.head(m));
+    L.head(m) = b1.head(m).max(b2.head(m)) + ex.head(m).log1p();
+    w1.head(m) = (b1.head(m) >= b2.head(m)).select(inv.head(m), ex.head(m) * inv.head(m));
+    w2.head(m) = (b1.head(m) >= b2.head(m)).select(ex.head(m) * inv.head(m), inv.head(m));
+    // rho = ns / G, log G = (e1/2) L.
+    rho.head(m) = (ns.head(m).log() - 0.5 * e1 * L.head(m)).exp();
+    r.head(m) = n_.head(m) - rho.head(m);
+    cost += r.head(m).square().sum();
+    if (r_out != nullptr) r_out->segment(i0, m) = r.head(m).matrix();
+    if (J_out == nullptr) continue;
+    Jacobian& J = *J_out;
+    // d log G / d lx, ly, lz = w1 wu, w1 wv, w2.
+    const auto gx = w1.head(m) * wu.head(m);
+    const auto gy = w1.head(m) * wv.head(m);
+    const auto gz = w2.head(m);
+    J.col(0).segment(i0, m) = (-rho.head(m) * gx / a.x()).matrix();
+    J.col(1).segment(i0, m) = (-rho.head(m) * gy / a.y()).matrix();
+    J.col(2).segment(i0, m) = (-rho.head(m) * gz / a.z()).matrix();
+    // Entropies of the softmax weights (w log w = w (b - L)).
+    J.col(3).segment(i0, m) =
+        (-0.5 * rho.head(m) * (w1.head(m) * (b1.head(m) - L.head(m)) + w2.head(m) * (b2.head(m) - L.head(m)))).matrix();
+    J.col(4).segment(i0, m) = (-0.5 * rho.head(m) * w1.head(m) *
+                               (wu.head(m) * (u.head(m) - A.head(m)) + wv.head(m) * (v.head(m) - A.head(m))))
+                                  .matrix();
+    // dr/dq = q (1/n - (rho/ns)/ns) + rho dlogG/dq.
+    tmp.head(m) = 1.0 / n_.head(m) - rho.head(m) / ns.head(m).square();
+    gqx.head(m) = qx.head(m) * tmp.head(m) + rho.head(m) * gx * qx.head(m) / qx2.head(m);
+    gqy.head(m) = qy.head(m) * tmp.head(m) + rho.head(m) * gy * qy.head(m) / qy2.head(m);
+    gqz.head(m) = qz.head(m) * tmp.head(m) + rho.head(m) * gz * qz.head(m) / qz2.head(m);
+    // Translation: dq/dt = -R^T, so dr/dt = -R dr/dq. Rotation about S's axes: dr/dw = dr/dq x q.
+    J.col(5).segment(i0, m) = (-(R(0, 0) * gqx.head(m) + R(0, 1) * gqy.head(m) + R(0, 2) * gqz.head(m))).matrix();
+    J.col(6).segment(i0, m) = (-(R(1, 0) * gqx.head(m) + R(1, 1) * gqy.head(m) + R(1, 2) * gqz.head(m))).matrix();
+    J.col(7).segment(i0, m) = (-(R(2, 0) * gqx.head(m) + R(2, 1) * gqy.head(m) + R(2, 2) * gqz.head(m))).matrix();
+    J.col(8).segment(i0, m) = (gqy.head(m) * qz.head(m) - gqz.head(m) * qy.head(m)).matrix();
+    J.col(9).segment(i0, m) = (gqz.head(m) * qx.head(m) - gqx.head(m) * qz.head(m)).matrix();
+    J.col(10).segment(i0, m) = (gqx.head(m) * qy.head(m) - gqy.head(m) * qx.head(m)).matrix();
   }
   return cost;
 }
 
+double FitProblem::Cost(const FitParams& params) const { return Evaluate(params, nullptr, nullptr); }
+
 double FitProblem::Linearise(const FitParams& params, Eigen::VectorXd& r, Jacobian& J) const {
-  const std::size_t n = points_N_.size();
-  r.resize(static_cast<Eigen::Index>(n));
-  J.resize(static_cast<Eigen::Index>(n), kParams);
-  const Eigen::Matrix3d R_SN = params.R_NS.transpose();
-  double cost = 0.0;
-  const Eigen::Vector3d log_a = params.a.array().log().matrix();
-  RadialDerivatives d;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d q = R_SN * (points_N_[i] - params.p_NS);
-    const RadialValue v = EvaluateRadial(q, params.a, log_a, params.e1, params.e2, &d);
-    const auto row = static_cast<Eigen::Index>(i);
-    r(row) = v.r;
-    cost += v.r * v.r;
-    J.block<1, 3>(row, 0) = d.dr_da.transpose();
-    J(row, 3) = d.dr_de1;
-    J(row, 4) = d.dr_de2;
-    // q = R_SN (p - p_NS): dq/dp_NS = -R_SN; a turn w of S about its axes: dq = q x w.
-    J.block<1, 3>(row, 5) = -(params.R_NS * d.dr_dq).transpose();
-    J.block<1, 3>(row, 8) = d.dr_dq.cross(q).transpose();
-  }
-  return cost;
+  return Evaluate(params, &r, &J);
 }
 
 LmRun FitProblem::RunLevenbergMarquardt(const FitParams& start, const FitConfig& config) const {

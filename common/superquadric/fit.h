@@ -1,7 +1,8 @@
 #pragma once
 // Least-squares fit of one superquadric to a point cloud (DESIGN.md §1.3): Levenberg–
-// Marquardt on the radial Euclidean distance over the 11 parameters, bounds by
-// projection, initial guesses from the centroid and principal axes.
+// Marquardt on the radial Euclidean distance over the 11 parameters (analytic Jacobian,
+// 11 x 11 normal equations, bounds by projection with an active set), three initial
+// guesses from the principal axes (each one as z_S), the best fit kept.
 
 #include <array>
 #include <cstddef>
@@ -37,9 +38,11 @@ struct FitConfig {
   /// the axis of largest variance (false: a third of the time).
   bool try_all_axes = true;
   /// With try_all_axes: run each initial guess this many iterations, then continue only
-  /// the one with the lowest cost so far (0: run all three to convergence). The three
-  /// starts usually separate within a few steps; screening saves about half the time.
-  /// Range [0, max_iterations].
+  /// the one with the lowest cost so far (0: run all three to convergence). Screening 3
+  /// saves about a quarter of the time on complete clouds, more on partial ones, at a
+  /// small risk of dropping the start that would have won (recovery test: 99.0% instead
+  /// of 99.75% over 400 shapes); the decomposition's part fits use it. Range
+  /// [0, max_iterations].
   int screening_iterations = 0;
 
   /// Throws std::invalid_argument naming the first field out of range.
@@ -59,7 +62,7 @@ struct FitResult {
   Superquadric superquadric;   ///< the fit, in the points' frame O
   double rms_distance = 0.0;   ///< RMS radial Euclidean distance of the points to it, m
   /// rms_distance divided by the diagonal of the points' axis-aligned bounding box
-  /// (scale-free; the decomposition's fit error).
+  /// (scale-free).
   double rms_relative = 0.0;
   double bbox_diagonal = 0.0;  ///< of the points, m
   int iterations = 0;          ///< trial steps of the kept run
@@ -112,8 +115,9 @@ class FitProblem {
   static constexpr double kMaxSize = 1.0;
 
   const std::vector<Eigen::Vector3d>& points_N() const { return points_N_; }
-  /// Initial guess with principal axis `z_axis` (0 = largest variance) as z_S: centre and
-  /// sizes from the points' bounding box in the principal frame, e1 = e2 = 1.
+  /// Initial guess with principal axis `z_axis` (0 = largest variance, axes from the
+  /// covariance about the centroid) as z_S: centre and sizes from the points' bounding
+  /// box in that frame (the centroid itself is biased on partial clouds), e1 = e2 = 1.
   FitParams InitialGuess(int z_axis) const;
   /// Sum of squared radial distances (normalised units).
   double Cost(const FitParams& params) const;
@@ -124,15 +128,20 @@ class FitProblem {
   /// The superquadric in O and its fit statistics.
   FitResult MakeResult(const LmRun& run) const;
 
+  using Jacobian = Eigen::Matrix<double, Eigen::Dynamic, 11>;
+  /// Residuals r (n: signed radial distances) and Jacobian J (n x 11; columns a1 a2 a3,
+  /// e1 e2, p_NS xyz, a rotation increment w of S about its own axes, R_NS <- R_NS
+  /// exp([w]x)) at `params`; returns the sum of squares.
+  double Linearise(const FitParams& params, Eigen::VectorXd& r, Jacobian& J) const;
+
   double scale() const { return scale_; }
   double bbox_diagonal() const { return bbox_diagonal_; }
 
  private:
-  // Residuals r (n) and Jacobian J (n x 11, columns a1 a2 a3 e1 e2, p_NS xyz, a rotation
-  // increment of S about its own axes) at `params`; returns the sum of squares.
-  double Linearise(const FitParams& params, Eigen::VectorXd& r, Eigen::Matrix<double, Eigen::Dynamic, 11>& J) const;
+  double Evaluate(const FitParams& params, Eigen::VectorXd* r, Jacobian* J) const;
 
   std::vector<Eigen::Vector3d> points_N_;
+  Eigen::ArrayXd x_N_, y_N_, z_N_;  // the same points, one array per coordinate
   Eigen::Vector3d centroid_O_;
   double scale_ = 1.0;           // metres per normalised unit
   double bbox_diagonal_ = 0.0;   // metres

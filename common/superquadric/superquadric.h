@@ -70,9 +70,9 @@ struct SurfaceSample {
 
 struct SurfaceSamplingOptions {
   /// Target distance between neighbouring samples, m (> 0). Candidate generation uses
-  /// 25.4 mm. No two samples are closer than about this (up to the radial projection
-  /// from an inscribed mesh, well under 1%), and no surface point is much farther than
-  /// it from a sample.
+  /// 25.4 mm. No two samples are closer than this (to within 2%: the samples are drawn
+  /// on an inscribed mesh and projected out onto the surface), and no surface point is
+  /// much farther than it from a sample (about one point per 1.4-1.7 spacing^2).
   double spacing = 0.0254;
   /// Dart-throwing candidates per spacing^2 of surface (more = closer to maximal packing).
   double candidates_per_cell = 20.0;
@@ -95,7 +95,7 @@ std::vector<SurfaceSample> SampleSurfaceRandom(const Superquadric& sq, std::size
 /// A closed, outward-wound triangle mesh of the surface in O (for export and pictures;
 /// vertices exactly on the surface, inscribed). `resolution` is the number of vertices
 /// around the equator (a multiple of 8, >= 16); latitude and longitude follow the
-/// profile curves, so flat sides get no slivers. About 0.7 resolution^2 triangles.
+/// profile curves, so flat sides get no slivers. About 0.6-0.85 resolution^2 triangles.
 /// Throws std::invalid_argument for a bad superquadric or resolution.
 geometry::TriangleMesh MakeMesh(const Superquadric& sq, int resolution = 96);
 

@@ -6,6 +6,6 @@ add_executable(dtgrasp
   decompose.cpp
   quality.cpp
   evaluate.cpp
+  plan.cpp
 )
-target_link_libraries(dtgrasp PRIVATE dtgrasp::geometry dtgrasp::objects dtgrasp::archive dtgrasp::superquadric dtgrasp::quality dtgrasp::sim CLI11::CLI11 Threads::Threads)
-target_compile_definitions(dtgrasp PRIVATE DTGRASP_HANDS_DIR="${PROJECT_SOURCE_DIR}/hands")
+target_link_libraries(dtgrasp PRIVATE dtgrasp::geometry dtgrasp::objects dtgrasp::archive dtgrasp::superquadric dtgrasp::quality dtgrasp::sim dtgrasp::planner dtgrasp::hand CLI11::CLI11 Threads::Threads)

@@ -11,5 +11,6 @@ void RegisterMakeObject(CLI::App& app);
 void RegisterDecompose(CLI::App& app);
 void RegisterQuality(CLI::App& app);
 void RegisterEvaluate(CLI::App& app);
+void RegisterPlan(CLI::App& app);
 
 }  // namespace dtgrasp::cli

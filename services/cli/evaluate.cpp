@@ -13,7 +13,6 @@
 #include "commands.h"
 #include "geometry/mesh_io.h"
 #include "hand/hand_model.h"
-#include "hand_file.h"
 #include "sim/sim.h"
 
 namespace dtgrasp::cli {
@@ -31,22 +30,34 @@ struct EvaluateOptions {
   bool json = false;
 };
 
+// 7 numbers: x,y,z,qw,qx,qy,qz; 12 numbers: x,y,z and R_OH row-major (exact, as
+// grasps.json's R_OH_start: a quaternion rounds).
 Eigen::Isometry3d PoseFromList(const std::vector<double>& v) {
-  if (v.size() != 7) {
-    throw std::invalid_argument("--pose needs 7 numbers x,y,z,qw,qx,qy,qz (metres, unit quaternion), got " +
+  if (v.size() != 7 && v.size() != 12) {
+    throw std::invalid_argument("--pose needs 7 numbers x,y,z,qw,qx,qy,qz or 12 numbers x,y,z,r00,r01,...,r22 "
+                                "(metres; unit quaternion or rotation matrix row-major), got " +
                                 std::to_string(v.size()));
   }
   for (double x : v)
     if (!std::isfinite(x)) throw std::invalid_argument("--pose has a non-finite number");
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+  if (v.size() == 12) {
+    Eigen::Matrix3d R;
+    R << v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10], v[11];
+    if (!(R.transpose() * R).isApprox(Eigen::Matrix3d::Identity(), 1e-6) || R.determinant() < 0.0) {
+      throw std::invalid_argument("--pose rotation matrix is not a rotation (R^T R != I or det < 0)");
+    }
+    X.linear() = R;
+    return X;
+  }
   Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
   if (std::abs(q.norm() - 1.0) > 1e-3) {
     throw std::invalid_argument("--pose quaternion (qw,qx,qy,qz) has norm " + std::to_string(q.norm()) +
                                 ", not 1");
   }
   q.normalize();
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() = q.toRotationMatrix();
-  X.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
   return X;
 }
 
@@ -87,11 +98,11 @@ void RegisterEvaluate(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("evaluate", "Simulate one grasp of the hand on a mesh and print its contacts and quality");
   cmd->add_option("mesh", opts->mesh, "Mesh file (any format assimp reads)")->required();
   cmd->add_option("--pose", opts->pose,
-                  "Start pose X_OH of the hand in the object frame: x,y,z (m),qw,qx,qy,qz; the hand approaches "
-                  "along its +z")
+                  "Start pose X_OH of the hand in the object frame: x,y,z (m),qw,qx,qy,qz, or x,y,z and the "
+                  "rotation matrix row-major (12 numbers, exact); the hand approaches along its +z")
       ->required()
       ->delimiter(',')
-      ->expected(7);
+      ->expected(7, 12);
   cmd->add_option("--spread-deg", opts->spread_deg, "Spread of the fingers, degrees (default: the hand's preset, 60)");
   cmd->add_option("--units", opts->units, "Length unit of the mesh file (the pose is always in metres)")
       ->check(CLI::IsMember({"m", "cm", "mm", "in"}))
@@ -105,7 +116,7 @@ void RegisterEvaluate(CLI::App& app) {
     load.unit = geometry::ParseLengthUnit(opts->units);
     geometry::LoadedMesh loaded = geometry::LoadMesh(opts->mesh, load);
     auto hand = std::make_shared<const hand::HandModel>(
-        hand::HandModel::Load(opts->hand.empty() ? DefaultHandFile() : std::filesystem::path(opts->hand)));
+        hand::HandModel::Load(opts->hand.empty() ? hand::HandConfigPath("barrett") : std::filesystem::path(opts->hand)));
     const sim::SimModel model(hand, std::move(loaded.mesh));
     sim::SimData data(model);
     sim::EvalRequest request;

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   dtgrasp::cli::RegisterDecompose(app);
   dtgrasp::cli::RegisterQuality(app);
   dtgrasp::cli::RegisterEvaluate(app);
+  dtgrasp::cli::RegisterPlan(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -44,8 +44,19 @@ TEST(TreeArchiveTest, ProtoAndJsonRoundTrip) {
   DecompositionTree parsed;
   FromJson(ToJson(proto), &parsed);
   ExpectSameTree(tree, FromProto(parsed));
+  // Every parameter survives the archive: the key of the read-back config is the same,
+  // and changing any nested fit setting changes the key.
   const auto back = FromProto(proto.params());
   EXPECT_EQ(DecompositionKey(mesh, back), DecompositionKey(mesh, config));
+  auto changed = config;
+  changed.node_fit.max_iterations += 1;
+  EXPECT_NE(DecompositionKey(mesh, changed), DecompositionKey(mesh, config));
+  changed = config;
+  changed.fit.rms_tolerance *= 2;
+  EXPECT_NE(DecompositionKey(mesh, changed), DecompositionKey(mesh, config));
+  changed = config;
+  changed.max_node_fit_points += 1;
+  EXPECT_NE(DecompositionKey(mesh, changed), DecompositionKey(mesh, config));
 }
 
 TEST(TreeArchiveTest, MalformedTreesAreRejected) {

@@ -1,6 +1,7 @@
 // The dtgrasp binary as a user runs it: exit codes, one-line errors, outputs.
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -30,7 +31,7 @@ std::size_t Lines(const std::string& s) { return static_cast<std::size_t>(std::c
 TEST(CliTest, HelpOnEverySubcommand) {
   const auto top = RunCommand(kCli + " --help");
   EXPECT_EQ(top.exit_code, 0);
-  for (const char* sub : {"inspect", "make-object", "decompose", "evaluate", "quality"}) {
+  for (const char* sub : {"inspect", "make-object", "decompose", "evaluate", "quality", "plan"}) {
     EXPECT_NE(top.out.find(sub), std::string::npos) << sub;
     const auto r = RunCommand(kCli + " " + sub + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
@@ -158,6 +159,57 @@ TEST(CliTest, EvaluateAGraspAndCheckItsEpsilonWithQuality) {
   const auto bad_line = RunCommand(kCli + " quality " + Quote(mesh.string()));
   EXPECT_EQ(bad_line.exit_code, 1);
   EXPECT_EQ(Lines(bad_line.err), 1u) << bad_line.err;
+}
+
+TEST(CliTest, PlanWritesRankedGraspsThatEvaluateReproduces) {
+  TempDir dir;
+  const fs::path mesh = dir / "mug.stl", out = dir / "plan";
+  ASSERT_EQ(RunCommand(kCli + " make-object mug -o " + Quote(mesh.string())).exit_code, 0);
+  const auto r = RunCommand(kCli + " plan " + Quote(mesh.string()) + " --top 5 --no-cache -o " + Quote(out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;  // quiet in a pipe
+  std::ifstream json_file(out / "grasps.json");
+  std::stringstream json;
+  json << json_file.rdbuf();
+  archive::GraspPlan plan;
+  archive::FromJson(json.str(), &plan);
+  archive::GraspPlan binary;
+  archive::ReadBinary(out / "grasps.pb", &binary);
+  EXPECT_EQ(binary.SerializeAsString(), plan.SerializeAsString());
+  EXPECT_EQ(plan.params().mode(), "greedy");
+  EXPECT_EQ(plan.tree().nodes_size(), 11);
+  ASSERT_EQ(plan.grasps_size(), 5);
+  EXPECT_GE(plan.grasps(0).epsilon(), 0.1);
+  EXPECT_EQ(geometry::LoadMesh(out / "scene.glb").report.meshes, 1u + 6u + 5u);  // object, leaves, hands
+  for (int i = 0; i < plan.grasps_size(); ++i) {
+    const auto& g = plan.grasps(i);
+    if (i > 0) {
+      EXPECT_LE(g.epsilon(), plan.grasps(i - 1).epsilon());
+    }
+    // Re-evaluated alone from its start pose (the exact rotation matrix), every grasp
+    // gives the same ε.
+    const auto& p = g.result().x_oh_start();
+    ASSERT_EQ(g.result().r_oh_start_size(), 9);
+    std::ostringstream pose;
+    pose << std::setprecision(17) << p.position().x() << "," << p.position().y() << "," << p.position().z();
+    for (double r : g.result().r_oh_start()) pose << "," << r;
+    std::ostringstream spread;
+    spread << std::setprecision(17) << g.result().spread() * 180.0 / M_PI;
+    const auto e = RunCommand(kCli + " evaluate " + Quote(mesh.string()) + " --json --pose " + pose.str() +
+                              " --spread-deg " + spread.str());
+    ASSERT_EQ(e.exit_code, 0) << e.err;
+    archive::GraspResult alone;
+    archive::FromJson(e.out, &alone);
+    EXPECT_EQ(alone.epsilon(), g.epsilon()) << g.candidate();
+    EXPECT_EQ(alone.contacts_size(), g.result().contacts_size()) << g.candidate();
+  }
+  for (const char* bad : {" --leaves 0", " --threshold -1", " --mode level=9", " --mode sideways"}) {
+    const auto b = RunCommand(kCli + " plan " + Quote(mesh.string()) + " --no-cache" + bad);
+    EXPECT_EQ(b.exit_code, 1) << bad << ": " << b.err;
+    EXPECT_EQ(Lines(b.err), 1u) << bad << ": " << b.err;
+  }
+  std::ofstream(dir / "empty.obj") << "";
+  EXPECT_EQ(RunCommand(kCli + " plan " + Quote((dir / "empty.obj").string())).exit_code, 1);
 }
 
 TEST(CliTest, InspectWarnsWhenAMillimetreFileIsReadAsMetres) {

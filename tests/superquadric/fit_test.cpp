@@ -11,6 +11,7 @@
 
 #include "fixture/fixture.h"
 #include "math/rng.h"
+#include "superquadric/radial_distance.h"
 #include "superquadric/surface_distance.h"
 
 namespace dtgrasp::superquadric {
@@ -182,6 +183,58 @@ TEST(FitTest, ValidatesTheConfig) {
   config = FitConfig{};
   config.step_tolerance = std::numeric_limits<double>::quiet_NaN();
   DTGRASP_EXPECT_THROWS_MESSAGE(config.Validate(), std::invalid_argument, "step_tolerance");
+}
+
+// The vectorised residuals and Jacobian against the scalar reference and against central
+// differences, across the exponent range, for points in general position, on the axes
+// and near the centre.
+TEST(FitTest, JacobianMatchesFiniteDifferences) {
+  std::vector<Eigen::Vector3d> points;
+  math::Rng rng(4);
+  for (int i = 0; i < 60; ++i) points.emplace_back(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1));
+  points.emplace_back(0.3, 0.0, 0.0);
+  points.emplace_back(0.0, 0.0, -0.4);
+  points.emplace_back(1e-3, 2e-3, -1e-3);
+  const internal::FitProblem problem(points);
+  for (const auto& [e1, e2] : std::vector<std::pair<double, double>>{{1.0, 1.0}, {0.3, 1.6}, {1.8, 0.2}, {0.1, 0.1}, {2.0, 2.0}}) {
+    internal::FitParams p;
+    p.a = Eigen::Vector3d(0.2, 0.35, 0.25);
+    p.e1 = e1;
+    p.e2 = e2;
+    p.p_NS = Eigen::Vector3d(0.02, -0.03, 0.01);
+    p.R_NS = Eigen::AngleAxisd(0.5, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+    Eigen::VectorXd r;
+    internal::FitProblem::Jacobian J;
+    const double cost = problem.Linearise(p, r, J);
+    EXPECT_NEAR(cost, r.squaredNorm(), 1e-12 * cost);
+    EXPECT_NEAR(cost, problem.Cost(p), 1e-12 * cost);
+    ASSERT_TRUE(J.allFinite());
+    const auto residuals = [&](const internal::FitParams& q) {
+      Eigen::VectorXd out(static_cast<Eigen::Index>(points.size()));
+      for (std::size_t i = 0; i < problem.points_N().size(); ++i) {
+        out(static_cast<Eigen::Index>(i)) =
+            internal::EvaluateRadial(q.R_NS.transpose() * (problem.points_N()[i] - q.p_NS), q.a, q.e1, q.e2).r;
+      }
+      return out;
+    };
+    EXPECT_LT((residuals(p) - r).cwiseAbs().maxCoeff(), 1e-12);
+    const double h = 1e-6;
+    for (int k = 0; k < 11; ++k) {
+      internal::FitParams plus = p, minus = p;
+      const auto bump = [&](internal::FitParams& q, double s) {
+        if (k < 3) q.a(k) += s;
+        else if (k == 3) q.e1 += s;
+        else if (k == 4) q.e2 += s;
+        else if (k < 8) q.p_NS(k - 5) += s;
+        else q.R_NS = q.R_NS * Eigen::AngleAxisd(s, Eigen::Vector3d::Unit(k - 8)).toRotationMatrix();
+      };
+      bump(plus, h);
+      bump(minus, -h);
+      const Eigen::VectorXd numeric = (residuals(plus) - residuals(minus)) / (2 * h);
+      const double scale = std::max(1.0, numeric.cwiseAbs().maxCoeff());
+      EXPECT_LT((numeric - J.col(k)).cwiseAbs().maxCoeff() / scale, 2e-5) << "column " << k << " e " << e1 << " " << e2;
+    }
+  }
 }
 
 // The recovery test: 200 random superquadrics, 2000 points each, sigma 1% of the

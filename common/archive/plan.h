@@ -1,0 +1,15 @@
+#pragma once
+// A planning job's result in the archive schema (grasps.json / grasps.pb).
+
+#include <string>
+
+#include "archive.pb.h"
+#include "planner/planner.h"
+
+namespace dtgrasp::archive {
+
+GraspPlan ToProto(const sim::SimModel& model, const superquadric::DecompositionTree& tree,
+                  const planner::PlannerConfig& config, const planner::PlanResult& result,
+                  const std::string& source);
+
+}  // namespace dtgrasp::archive

@@ -1,0 +1,12 @@
+# The decomposition-tree grasp planner: candidates on the tree's superquadrics, the
+# greedy / full / single-level planner on a thread pool, ranking and distinct grasps.
+add_library(dtgrasp_planner
+  candidates.cpp
+  ranking.cpp
+  planner.cpp
+)
+add_library(dtgrasp::planner ALIAS dtgrasp_planner)
+target_include_directories(dtgrasp_planner PUBLIC ${PROJECT_SOURCE_DIR}/common)
+target_link_libraries(dtgrasp_planner
+  PUBLIC dtgrasp::superquadric dtgrasp::sim dtgrasp::hand Eigen3::Eigen
+  PRIVATE dtgrasp::quality Threads::Threads)

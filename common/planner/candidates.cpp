@@ -1,0 +1,112 @@
+#include "planner/candidates.h"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace dtgrasp::planner {
+
+namespace {
+
+[[noreturn]] void ThrowConfig(const std::string& field, double value, const std::string& range) {
+  std::ostringstream msg;
+  msg << "CandidateConfig." << field << " = " << value << " is out of range " << range;
+  throw std::invalid_argument(msg.str());
+}
+
+bool UnitAndOrthogonal(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::abs(a.norm() - 1.0) <= 1e-6 && std::abs(b.norm() - 1.0) <= 1e-6 && std::abs(a.dot(b)) <= 1e-6;
+}
+
+}  // namespace
+
+std::string CandidateId::ToString() const {
+  return std::to_string(node) + "/" + std::to_string(point) + "/" + std::to_string(orientation);
+}
+
+std::uint64_t CandidateId::Key() const {
+  return (static_cast<std::uint64_t>(node) << 40) |
+         (static_cast<std::uint64_t>(static_cast<std::uint32_t>(point)) << 8) |
+         static_cast<std::uint64_t>(orientation & 0xff);
+}
+
+void CandidateConfig::Validate() const {
+  if (!(std::isfinite(spacing) && spacing > 0.0)) ThrowConfig("spacing", spacing, "(0, inf) m");
+  if (!(standoff >= 0.0 && standoff <= 1.0)) ThrowConfig("standoff", standoff, "[0, 1] m");
+  if (!(min_cross >= 0.0 && min_cross < 1.0)) ThrowConfig("min_cross", min_cross, "[0, 1)");
+  if (!(duplicate_thumb_deg >= 0.0 && duplicate_thumb_deg < 90.0)) {
+    ThrowConfig("duplicate_thumb_deg", duplicate_thumb_deg, "[0, 90) deg");
+  }
+  if (spread && !std::isfinite(*spread)) ThrowConfig("spread", *spread, "finite rad");
+  if (!(std::isfinite(candidates_per_cell) && candidates_per_cell > 0.0)) {
+    ThrowConfig("candidates_per_cell", candidates_per_cell, "(0, inf)");
+  }
+}
+
+Eigen::Matrix3d HandRotation(const hand::GraspSettings& settings, const Eigen::Vector3d& approach_O,
+                             const Eigen::Vector3d& thumb_O) {
+  if (!UnitAndOrthogonal(settings.approach_axis_H, settings.thumb_axis_H)) {
+    throw std::invalid_argument("hand approach_axis_H and thumb_axis_H must be unit and orthogonal");
+  }
+  if (!UnitAndOrthogonal(approach_O, thumb_O)) {
+    throw std::invalid_argument("approach_O and thumb_O must be unit and orthogonal");
+  }
+  // R_OH maps the orthonormal basis (approach, thumb, approach × thumb) given in H onto the
+  // same basis given in O; both are right-handed, so R_OH is a proper rotation.
+  Eigen::Matrix3d B_H, B_O;
+  B_H << settings.approach_axis_H, settings.thumb_axis_H,
+      settings.approach_axis_H.cross(settings.thumb_axis_H);
+  B_O << approach_O, thumb_O, approach_O.cross(thumb_O);
+  return B_O * B_H.transpose();
+}
+
+std::vector<Candidate> GenerateCandidates(const superquadric::Superquadric& sq, int node, int level,
+                                          const hand::GraspSettings& settings,
+                                          const CandidateConfig& config) {
+  config.Validate();
+  superquadric::SurfaceSamplingOptions sampling;
+  sampling.spacing = config.spacing;
+  sampling.candidates_per_cell = config.candidates_per_cell;
+  sampling.seed = config.seed;
+  const std::vector<superquadric::SurfaceSample> samples = superquadric::SampleSurface(sq, sampling);
+  const Eigen::Matrix3d R_OS = sq.X_OS.linear();
+  const double spread = config.spread.value_or(settings.spread_preset);
+  const double same_thumb_cos = std::cos(config.duplicate_thumb_deg * std::numbers::pi / 180.0);
+
+  std::vector<Candidate> out;
+  out.reserve(3 * samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const Eigen::Vector3d nhat_OA = samples[i].nhat_O.normalized();
+    const Eigen::Vector3d approach_O = -nhat_OA;
+    const std::size_t first = out.size();
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d cross = approach_O.cross(R_OS.col(k));
+      const double sine = cross.norm();
+      if (!(sine >= config.min_cross) || sine == 0.0) continue;
+      Candidate c;
+      c.id = CandidateId{node, static_cast<int>(i), k};
+      c.level = level;
+      c.p_OA = samples[i].p_O;
+      c.nhat_OA = nhat_OA;
+      c.approach_O = approach_O;
+      // Orthogonal to the approach by construction; re-orthogonalise against rounding.
+      Eigen::Vector3d thumb_O = cross / sine;
+      thumb_O = (thumb_O - thumb_O.dot(approach_O) * approach_O).normalized();
+      bool duplicate = false;
+      for (std::size_t j = first; j < out.size(); ++j) {
+        duplicate = duplicate || out[j].thumb_O.dot(thumb_O) >= same_thumb_cos;
+      }
+      if (duplicate) continue;
+      c.thumb_O = thumb_O;
+      c.X_OH = Eigen::Isometry3d::Identity();
+      c.X_OH.linear() = HandRotation(settings, approach_O, thumb_O);
+      c.X_OH.translation() = samples[i].p_O + config.standoff * nhat_OA;
+      c.spread = spread;
+      out.push_back(c);
+    }
+  }
+  return out;
+}
+
+}  // namespace dtgrasp::planner

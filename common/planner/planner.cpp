@@ -1,0 +1,389 @@
+#include "planner/planner.h"
+
+#include <algorithm>
+#include <atomic>
+#include <charconv>
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <functional>
+#include <limits>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "quality/quality.h"
+
+namespace dtgrasp::planner {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+[[noreturn]] void ThrowConfig(const std::string& field, double value, const std::string& range) {
+  std::ostringstream msg;
+  msg << "PlannerConfig." << field << " = " << value << " is out of range " << range;
+  throw std::invalid_argument(msg.str());
+}
+
+// A fixed set of simulation threads, each with its own SimData (made on that thread),
+// running one batch of jobs at a time. With one thread the jobs run on the caller's.
+class WorkerPool {
+ public:
+  using Job = std::function<void(sim::SimData&, std::size_t)>;
+
+  WorkerPool(const sim::SimModel& model, int threads) : model_(model) {
+    if (threads <= 1) return;
+    workers_.reserve(static_cast<std::size_t>(threads));
+    for (int t = 0; t < threads; ++t) workers_.emplace_back([this] { Work(); });
+  }
+
+  ~WorkerPool() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    work_.notify_all();
+    for (std::thread& t : workers_) t.join();
+  }
+
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  /// Runs job(data, i) for every i in [0, count); returns when all are done. The first
+  /// exception a job throws stops the batch (jobs not yet started are skipped) and is
+  /// rethrown here.
+  void Run(std::size_t count, const Job& job) {
+    if (workers_.empty()) {
+      if (!local_) local_.emplace(model_);
+      for (std::size_t i = 0; i < count; ++i) job(*local_, i);
+      return;
+    }
+    std::unique_lock<std::mutex> lock(mutex_);
+    job_ = &job;
+    count_ = count;
+    next_.store(0);
+    abort_.store(false);
+    error_ = nullptr;
+    busy_ = workers_.size();
+    ++generation_;
+    work_.notify_all();
+    done_.wait(lock, [this] { return busy_ == 0; });
+    job_ = nullptr;
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  void Work() {
+    std::optional<sim::SimData> data;
+    std::exception_ptr setup_error;
+    try {
+      data.emplace(model_);
+    } catch (...) {
+      setup_error = std::current_exception();
+    }
+    std::size_t seen = 0;
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (true) {
+      work_.wait(lock, [&] { return stop_ || generation_ != seen; });
+      if (stop_) return;
+      seen = generation_;
+      const Job& job = *job_;
+      lock.unlock();
+      std::exception_ptr error = setup_error;
+      if (!error) {
+        try {
+          for (std::size_t i; !abort_.load() && (i = next_.fetch_add(1)) < count_;) job(*data, i);
+        } catch (...) {
+          error = std::current_exception();
+        }
+      }
+      lock.lock();
+      if (error) {
+        abort_.store(true);
+        if (!error_) error_ = error;
+      }
+      if (--busy_ == 0) done_.notify_all();
+    }
+  }
+
+  const sim::SimModel& model_;
+  std::optional<sim::SimData> local_;
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::condition_variable work_, done_;
+  std::size_t generation_ = 0;
+  const Job* job_ = nullptr;
+  std::size_t count_ = 0;
+  std::atomic<std::size_t> next_{0};
+  std::atomic<bool> abort_{false};
+  std::size_t busy_ = 0;
+  std::exception_ptr error_;
+  bool stop_ = false;
+};
+
+struct Round {
+  int level = 1;
+  std::vector<int> nodes;
+};
+
+std::vector<Round> Rounds(const superquadric::DecompositionTree& tree, const PlannerConfig& config) {
+  std::vector<Round> rounds;
+  if (config.mode == Mode::kLevel) {
+    rounds.push_back({config.level, tree.PartsAtLevel(config.level)});
+  } else {
+    for (int level = 1; level <= tree.levels(); ++level) rounds.push_back({level, tree.NodesOfLevel(level)});
+  }
+  return rounds;
+}
+
+void Count(const Evaluation& e, double threshold, LevelStats& s) {
+  ++s.simulated;
+  switch (e.result.status) {
+    case sim::EvalStatus::kStartInCollision:
+      ++s.start_in_collision;
+      return;
+    case sim::EvalStatus::kMissed:
+      ++s.missed;
+      return;
+    case sim::EvalStatus::kGrasped:
+      break;
+  }
+  if (!e.force_closure()) {
+    ++s.not_force_closure;
+    return;
+  }
+  ++s.force_closure;
+  if (e.epsilon() >= threshold) ++s.stable;
+  s.best_epsilon = std::max(s.best_epsilon, e.epsilon());
+}
+
+void AddTo(const LevelStats& s, PlanStats& total) {
+  total.generated += s.generated;
+  total.simulated += s.simulated;
+  total.start_in_collision += s.start_in_collision;
+  total.missed += s.missed;
+  total.not_force_closure += s.not_force_closure;
+  total.force_closure += s.force_closure;
+  total.stable += s.stable;
+  total.best_epsilon = std::max(total.best_epsilon, s.best_epsilon);
+}
+
+}  // namespace
+
+void PlannerConfig::Validate() const {
+  decomposition.Validate();
+  if (mode == Mode::kLevel && !(level >= 1 && level <= decomposition.leaves)) {
+    ThrowConfig("level", level,
+                "[1, leaves = " + std::to_string(decomposition.leaves) + "] for mode level=K");
+  }
+  if (!(threshold >= 0.0 && threshold < std::numeric_limits<double>::infinity())) {
+    ThrowConfig("threshold", threshold, "[0, inf)");
+  }
+  candidates.Validate();
+  distinct.Validate();
+  if (top < 0) ThrowConfig("top", top, "[0, inf)");
+  if (!(simulation.mu >= 0.0 && simulation.mu <= 10.0))
+    ThrowConfig("simulation.mu", simulation.mu, "[0, 10]");
+  if (threads < 0) ThrowConfig("threads", threads, "[0, inf) (0 = all hardware threads)");
+}
+
+std::string ModeString(Mode mode, int level) {
+  switch (mode) {
+    case Mode::kGreedy:
+      return "greedy";
+    case Mode::kFull:
+      return "full";
+    case Mode::kLevel:
+      return "level=" + std::to_string(level);
+  }
+  return "?";
+}
+
+std::pair<Mode, int> ParseMode(std::string_view text) {
+  if (text == "greedy") return {Mode::kGreedy, 0};
+  if (text == "full") return {Mode::kFull, 0};
+  constexpr std::string_view kPrefix = "level=";
+  if (text.starts_with(kPrefix)) {
+    const std::string_view digits = text.substr(kPrefix.size());
+    int k = 0;
+    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), k);
+    if (ec == std::errc() && end == digits.data() + digits.size() && !digits.empty() && k >= 1) {
+      return {Mode::kLevel, k};
+    }
+  }
+  throw std::invalid_argument("planner mode \"" + std::string(text) +
+                              "\" is not one of greedy, full, level=K (K a positive integer)");
+}
+
+sim::EvalRequest MakeRequest(const Candidate& candidate, const PlannerConfig& config) {
+  sim::EvalRequest request = config.simulation;
+  request.X_OH = candidate.X_OH;
+  request.spread = candidate.spread;
+  request.compute_volume = false;
+  return request;
+}
+
+std::vector<Candidate> NodeCandidates(const superquadric::DecompositionTree& tree,
+                                      const std::vector<int>& nodes, const hand::GraspSettings& settings,
+                                      const CandidateConfig& config) {
+  std::vector<int> sorted = nodes;
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<Candidate> out;
+  for (int id : sorted) {
+    if (id < 0 || static_cast<std::size_t>(id) >= tree.nodes.size()) {
+      throw std::out_of_range("node " + std::to_string(id) + " is not in the tree (" +
+                              std::to_string(tree.nodes.size()) + " nodes)");
+    }
+    const superquadric::DecompositionNode& node = tree.nodes[static_cast<std::size_t>(id)];
+    std::vector<Candidate> c = GenerateCandidates(node.superquadric, node.id, node.level, settings, config);
+    out.insert(out.end(), c.begin(), c.end());
+  }
+  return out;
+}
+
+std::vector<std::size_t> Rank(const std::vector<Evaluation>& evaluations) {
+  std::vector<std::size_t> ranking;
+  for (std::size_t i = 0; i < evaluations.size(); ++i) {
+    if (evaluations[i].force_closure()) ranking.push_back(i);
+  }
+  std::sort(ranking.begin(), ranking.end(), [&](std::size_t a, std::size_t b) {
+    const double ea = evaluations[a].epsilon(), eb = evaluations[b].epsilon();
+    if (ea != eb) return ea > eb;
+    if (evaluations[a].candidate.id != evaluations[b].candidate.id) {
+      return evaluations[a].candidate.id < evaluations[b].candidate.id;
+    }
+    return a < b;  // the same candidate twice (not made by Plan): planning order
+  });
+  return ranking;
+}
+
+PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTree& tree,
+                const PlannerConfig& config, const ProgressCallback& progress) {
+  const auto t_start = Clock::now();
+  config.Validate();
+  tree.Validate();
+  if (tree.leaves != config.decomposition.leaves) {
+    throw std::invalid_argument(
+        "the decomposition tree has " + std::to_string(tree.leaves) +
+        " leaves but PlannerConfig.decomposition.leaves = " + std::to_string(config.decomposition.leaves));
+  }
+  const std::vector<Round> rounds = Rounds(tree, config);
+  const hand::GraspSettings& settings = model.hand().settings();
+
+  PlanResult out;
+  PlanStats& stats = out.stats;
+  stats.threads = config.threads > 0 ? config.threads
+                                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  WorkerPool pool(model, stats.threads);
+
+  std::mutex progress_mutex;
+  PlanProgress report;
+  report.rounds = static_cast<int>(rounds.size());
+  for (std::size_t r = 0; r < rounds.size(); ++r) {
+    const auto t_round = Clock::now();
+    LevelStats level;
+    level.level = rounds[r].level;
+    level.nodes = rounds[r].nodes;
+    std::sort(level.nodes.begin(), level.nodes.end());
+    std::vector<Candidate> candidates = NodeCandidates(tree, level.nodes, settings, config.candidates);
+    level.generated = candidates.size();
+    std::size_t count = candidates.size();
+    if (config.max_simulations > 0) {
+      const std::size_t left = config.max_simulations - stats.simulated;
+      if (count >= left) {
+        stats.budget_reached = count > left || r + 1 < rounds.size();
+        count = left;
+      }
+    }
+
+    report.level = level.level;
+    report.round = static_cast<int>(r) + 1;
+    report.done = 0;
+    report.total = count;
+    if (progress) progress(report);
+
+    std::vector<sim::EvalResult> results(count);
+    pool.Run(count, [&](sim::SimData& data, std::size_t i) {
+      results[i] = sim::Evaluate(model, data, MakeRequest(candidates[i], config));
+      if (!progress) return;
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      ++report.done;
+      ++report.simulated;
+      if (results[i].status == sim::EvalStatus::kGrasped && results[i].force_closure) {
+        report.best_epsilon = std::max(report.best_epsilon, results[i].epsilon);
+      }
+      progress(report);
+    });
+
+    out.evaluations.reserve(out.evaluations.size() + count);
+    for (std::size_t i = 0; i < count; ++i) {
+      out.evaluations.push_back(Evaluation{std::move(candidates[i]), std::move(results[i])});
+      Count(out.evaluations.back(), config.threshold, level);
+    }
+    level.seconds = Seconds(t_round, Clock::now());
+    AddTo(level, stats);
+    const bool last = r + 1 == rounds.size();
+    stats.levels.push_back(std::move(level));
+    if (stats.budget_reached) break;
+    if (config.mode == Mode::kGreedy && stats.levels.back().stable > 0 && !last) {
+      stats.greedy_stopped = true;
+      break;
+    }
+  }
+
+  // Ranking and distinct grasps.
+  out.ranking = Rank(out.evaluations);
+  std::vector<GraspPose> poses;
+  poses.reserve(out.ranking.size());
+  for (std::size_t i : out.ranking) {
+    poses.push_back(GraspPose{out.evaluations[i].result.X_OH, out.evaluations[i].result.joint_values});
+  }
+  const std::vector<std::size_t> leader_of = ClusterDistinct(poses, config.distinct);
+  std::vector<std::size_t> cluster_size(poses.size(), 0);
+  for (std::size_t leader : leader_of) ++cluster_size[leader];
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    if (leader_of[k] != k) continue;
+    const Evaluation& e = out.evaluations[out.ranking[k]];
+    ++stats.distinct;
+    if (e.epsilon() >= config.threshold) ++stats.distinct_stable;
+    if (out.grasps.size() >= static_cast<std::size_t>(config.top)) continue;
+    Grasp g;
+    g.rank = static_cast<int>(out.grasps.size());
+    g.id = e.candidate.id;
+    g.level = e.candidate.level;
+    g.node = e.candidate.id.node;
+    g.epsilon = e.epsilon();
+    g.stable = g.epsilon >= config.threshold;
+    g.cluster_size = cluster_size[k];
+    g.candidate = e.candidate;
+    g.request = MakeRequest(e.candidate, config);
+    g.result = e.result;
+    out.grasps.push_back(std::move(g));
+  }
+  // The volume needs the full 6-D hull (qhull): seconds for a grasp with many contacts,
+  // so only for the reported grasps, on the pool.
+  if (config.compute_volume) {
+    pool.Run(out.grasps.size(), [&](sim::SimData&, std::size_t i) {
+      Grasp& g = out.grasps[i];
+      quality::QualityRequest q;
+      q.mu = g.request.mu;
+      q.p_OCm = model.p_OCm();
+      q.max_radius = model.max_radius();
+      q.method = g.request.quality_method;
+      q.compute_volume = true;
+      g.volume = quality::EvaluateQuality(sim::QualityContacts(g.result.contacts), q).volume;
+      g.result.volume = g.volume;
+    });
+  }
+  stats.seconds = Seconds(t_start, Clock::now());
+  return out;
+}
+
+}  // namespace dtgrasp::planner

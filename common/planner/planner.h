@@ -1,0 +1,188 @@
+#pragma once
+// The decomposition-tree grasp planner (paper §III.B, DESIGN.md §1.4–1.9): candidates on
+// the superquadrics of the tree, level by level (1 = the root, n = the leaves), simulated
+// on the original mesh, ranked by ε, clustered into distinct grasps.
+//
+// Modes:
+//   greedy   levels 1, 2, …, n; stop after the first level whose best ε reaches the
+//            threshold, i.e. that has a force-closure grasp with ε >= threshold (the
+//            paper's greedy strategy).
+//   full     every level: all 2n − 1 nodes.
+//   level=k  the k-part decomposition only (PartsAtLevel(k)): the paper's single-level
+//            planner of its Fig. 4.
+//
+// Determinism: candidates are evaluated on a pool of threads, one sim::SimData each, and
+// collected by their position in the planning order, so the result (everything but the
+// timings) is the same for any number of threads and on every run.
+//
+// Frames (common/math/NOTATION.md): O object, H hand.
+
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "planner/candidates.h"
+#include "planner/ranking.h"
+#include "sim/sim.h"
+#include "superquadric/decomposition.h"
+
+namespace dtgrasp::planner {
+
+enum class Mode {
+  kGreedy,  ///< levels in order until one reaches the threshold
+  kFull,    ///< all levels (2n − 1 nodes)
+  kLevel,   ///< the decomposition at one level k (k nodes)
+};
+
+/// Configuration of one planning job. Plain data with defaults (STYLE.md 8).
+struct PlannerConfig {
+  /// The decomposition the tree must come from (the lead's cache key); Plan checks that
+  /// the tree has `decomposition.leaves` leaves. leaves = n = 6 for the Barrett hand.
+  superquadric::DecompositionConfig decomposition;
+  Mode mode = Mode::kGreedy;
+  /// k for Mode::kLevel, in [1, decomposition.leaves]; ignored otherwise.
+  int level = 0;
+  /// ε a grasp needs to count as stable, and the greedy stop, >= 0 (paper: 0.1).
+  double threshold = 0.1;
+  CandidateConfig candidates;
+  DistinctConfig distinct;
+  /// Distinct grasps reported (PlanResult::grasps), >= 0.
+  int top = 10;
+  /// The simulation request every candidate uses: its X_OH and spread are set from the
+  /// candidate; everything else (friction mu, quality method, contact threshold, travel,
+  /// steps) is taken as is. compute_volume is ignored: volumes are computed only for the
+  /// reported grasps (compute_volume below).
+  sim::EvalRequest simulation;
+  /// Compute the grasp wrench space volume of the reported grasps (from their contacts).
+  bool compute_volume = true;
+  /// Simulation threads, >= 0; 0 = std::thread::hardware_concurrency(). The result does
+  /// not depend on it.
+  int threads = 0;
+  /// Stop after this many simulations (the first ones in planning order), 0 = no limit.
+  /// For benchmarks at an equal simulation budget.
+  std::size_t max_simulations = 0;
+
+  /// Throws std::invalid_argument naming the first field out of range, e.g.
+  /// "PlannerConfig.threshold = -1 is out of range [0, inf)"; the nested configs name
+  /// theirs ("DecompositionConfig.leaves = 0 ...", "CandidateConfig.spacing = ...").
+  void Validate() const;
+};
+
+/// "greedy", "full", "level=K".
+std::string ModeString(Mode mode, int level);
+/// Parses "greedy", "full" or "level=K" (K a positive integer) into (mode, level; 0 unless
+/// kLevel). Throws std::invalid_argument naming the text.
+std::pair<Mode, int> ParseMode(std::string_view text);
+
+/// One simulated candidate.
+struct Evaluation {
+  Candidate candidate;
+  sim::EvalResult result;
+  /// ε if grasped with force closure, else 0.
+  double epsilon() const { return result.status == sim::EvalStatus::kGrasped ? result.epsilon : 0.0; }
+  bool force_closure() const { return result.status == sim::EvalStatus::kGrasped && result.force_closure; }
+};
+
+/// A reported distinct grasp: the best of its cluster.
+struct Grasp {
+  int rank = 0;    ///< 0-based among the distinct grasps, best first
+  CandidateId id;  ///< the candidate it came from
+  int level = 1;   ///< level at which the candidate's node appears in the tree
+  int node = 0;    ///< = id.node
+  double epsilon = 0.0;
+  /// GWS volume from the final contacts (when PlannerConfig::compute_volume).
+  std::optional<double> volume;
+  bool stable = false;           ///< epsilon >= threshold
+  std::size_t cluster_size = 1;  ///< force-closure candidates in its cluster, itself included
+  Candidate candidate;           ///< start pose, approach point, thumb
+  sim::EvalRequest request;  ///< exactly what was simulated: Evaluate(model, data, request) gives `result`
+  /// The simulation: final X_OH, joint values, fingers, contacts, ε (volume set as above).
+  sim::EvalResult result;
+};
+
+/// Counters of one planning round (one level; for Mode::kLevel the single round k).
+struct LevelStats {
+  int level = 1;
+  std::vector<int> nodes;     ///< the nodes planned on, ascending
+  std::size_t generated = 0;  ///< candidates made on those nodes
+  std::size_t simulated = 0;  ///< of them simulated (fewer only under max_simulations)
+  std::size_t start_in_collision = 0;
+  std::size_t missed = 0;
+  std::size_t not_force_closure = 0;  ///< grasped, ε = 0
+  std::size_t force_closure = 0;      ///< grasped, ε > 0
+  std::size_t stable = 0;             ///< ε >= threshold
+  double best_epsilon = 0.0;
+  double seconds = 0.0;  ///< wall time of the round (not deterministic)
+};
+
+struct PlanStats {
+  std::vector<LevelStats> levels;  ///< rounds in planning order
+  std::size_t generated = 0;       ///< sums over the rounds
+  std::size_t simulated = 0;
+  std::size_t start_in_collision = 0;
+  std::size_t missed = 0;
+  std::size_t not_force_closure = 0;
+  std::size_t force_closure = 0;
+  std::size_t stable = 0;
+  std::size_t distinct = 0;         ///< distinct force-closure grasps (all clusters)
+  std::size_t distinct_stable = 0;  ///< of them with ε >= threshold
+  double best_epsilon = 0.0;
+  bool greedy_stopped = false;  ///< greedy reached the threshold before the last level
+  bool budget_reached = false;  ///< max_simulations cut the plan short
+  int threads = 1;              ///< threads used
+  double seconds = 0.0;         ///< wall time of Plan (not deterministic)
+};
+
+struct PlanResult {
+  /// Every simulated candidate, in planning order (round, then candidate id).
+  std::vector<Evaluation> evaluations;
+  /// Indices into `evaluations` of the force-closure grasps, by ε descending, ties by id.
+  std::vector<std::size_t> ranking;
+  /// The top `top` distinct grasps, best first.
+  std::vector<Grasp> grasps;
+  PlanStats stats;
+};
+
+/// What the progress callback sees.
+struct PlanProgress {
+  int level = 1;              ///< the round's level
+  int round = 1;              ///< 1-based round
+  int rounds = 1;             ///< rounds at most (greedy may stop earlier)
+  std::size_t done = 0;       ///< candidates of this round simulated
+  std::size_t total = 0;      ///< candidates of this round to simulate
+  std::size_t simulated = 0;  ///< over all rounds so far
+  double best_epsilon = 0.0;  ///< best ε so far, over all rounds
+};
+
+/// Called at the start of each round and after every simulation. Calls never overlap
+/// (they are serialised), but may come from any of the planner's threads: keep it short.
+/// An exception thrown from it aborts the plan and is rethrown by Plan.
+using ProgressCallback = std::function<void(const PlanProgress&)>;
+
+/// The simulation request of a candidate: config.simulation with the candidate's X_OH and
+/// spread, no volume.
+sim::EvalRequest MakeRequest(const Candidate& candidate, const PlannerConfig& config);
+
+/// Candidates of the given nodes, in id order (node ascending, then point, orientation).
+/// Throws std::out_of_range for a node id outside the tree, as GenerateCandidates.
+std::vector<Candidate> NodeCandidates(const superquadric::DecompositionTree& tree,
+                                      const std::vector<int>& nodes, const hand::GraspSettings& settings,
+                                      const CandidateConfig& config);
+
+/// Indices of the force-closure evaluations by ε descending, ties by candidate id.
+std::vector<std::size_t> Rank(const std::vector<Evaluation>& evaluations);
+
+/// Plans grasps of model's hand on model's object using `tree` (decomposed from the same
+/// object, in O). No stable grasp is an outcome (empty or unstable `grasps`), not an error.
+/// Throws std::invalid_argument for a bad config (Validate), a tree whose leaves differ
+/// from config.decomposition.leaves or that fails DecompositionTree::Validate, or a level
+/// outside [1, n]; rethrows what a simulation or the callback threw.
+PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTree& tree,
+                const PlannerConfig& config, const ProgressCallback& progress = {});
+
+}  // namespace dtgrasp::planner

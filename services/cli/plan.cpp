@@ -1,0 +1,186 @@
+// dtgrasp plan MESH [--units mm] [--leaves 6] [--mode greedy|full|level=K] [--threshold 0.1]
+//              [--top 10] [--threads N] [-o DIR]
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include "archive/archive.h"
+#include "archive/cache.h"
+#include "archive/plan.h"
+#include "archive/tree.h"
+#include "commands.h"
+#include "geometry/mesh_io.h"
+#include "hand/hand_mesh.h"
+#include "hand/hand_model.h"
+#include "planner/planner.h"
+#include "progress.h"
+#include "sim/sim.h"
+#include "superquadric/superquadric.h"
+
+namespace dtgrasp::cli {
+
+namespace {
+
+struct PlanOptions {
+  std::string mesh;
+  std::string units = "m";
+  std::string mode = "greedy";
+  std::string output;
+  std::string cache_dir;
+  std::string hand;
+  bool no_cache = false;
+  planner::PlannerConfig config;
+};
+
+std::string Fixed(double v, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
+}
+
+void PrintGrasps(const planner::PlanResult& result, std::ostream& out) {
+  const auto& s = result.stats;
+  out << "simulated " << s.simulated << " of " << s.generated << " candidates on " << s.levels.size()
+      << (s.levels.size() == 1 ? " level" : " levels") << " in " << Fixed(s.seconds, 2) << " s (" << s.threads
+      << (s.threads == 1 ? " thread" : " threads") << "): " << s.force_closure << " force closure, " << s.stable
+      << " stable, " << s.not_force_closure << " not force closure, " << s.missed << " missed, "
+      << s.start_in_collision << " start in collision" << (s.greedy_stopped ? "; greedy stopped" : "") << "\n";
+  for (const auto& l : s.levels) {
+    out << "  level " << l.level << ": nodes";
+    for (int n : l.nodes) out << " " << n;
+    out << ", " << l.simulated << " simulated, " << l.stable << " stable, best ε " << Fixed(l.best_epsilon, 4) << "\n";
+  }
+  out << s.distinct << " distinct force-closure grasps, " << s.distinct_stable << " of them stable\n";
+  if (result.grasps.empty()) {
+    out << "no force-closure grasp found\n";
+    return;
+  }
+  out << "rank  epsilon  volume    level node  candidate   contacts  position X_OH (m)            approach\n";
+  for (const planner::Grasp& g : result.grasps) {
+    const Eigen::Vector3d p = g.result.X_OH.translation();
+    const Eigen::Vector3d z = g.result.X_OH.rotation().col(2);
+    out << std::setw(4) << g.rank + 1 << "  " << Fixed(g.epsilon, 4) << "  " << std::setw(8)
+        << (g.volume ? Fixed(*g.volume, 4) : std::string("-")) << "  " << std::setw(5) << g.level << std::setw(5)
+        << g.node << "  " << std::left << std::setw(11) << g.id.ToString() << std::right << std::setw(9)
+        << g.result.contacts.size() << "  (" << Fixed(p.x(), 4) << ", " << Fixed(p.y(), 4) << ", " << Fixed(p.z(), 4)
+        << ")  (" << Fixed(z.x(), 2) << ", " << Fixed(z.y(), 2) << ", " << Fixed(z.z(), 2) << ")"
+        << (g.stable ? "" : "  below threshold") << "\n";
+  }
+}
+
+Eigen::Vector4d RankColour(std::size_t i) {
+  static const double kPalette[][3] = {{0.10, 0.60, 0.20}, {0.20, 0.45, 0.85}, {0.85, 0.55, 0.10}, {0.65, 0.25, 0.70},
+                                       {0.10, 0.65, 0.65}, {0.80, 0.25, 0.30}, {0.45, 0.45, 0.45}, {0.60, 0.60, 0.15}};
+  const auto& c = kPalette[i % 8];
+  return {c[0], c[1], c[2], 1.0};
+}
+
+void WriteScene(const std::filesystem::path& file, const sim::SimModel& model,
+                const superquadric::DecompositionTree& tree, const planner::PlanResult& result) {
+  std::vector<geometry::TriangleMesh> meshes;
+  std::vector<std::pair<std::string, Eigen::Vector4d>> names;
+  meshes.push_back(model.mesh());
+  names.emplace_back("object", Eigen::Vector4d(0.75, 0.75, 0.75, 1.0));
+  for (int id : tree.Leaves()) {
+    meshes.push_back(superquadric::MakeMesh(tree.nodes[id].superquadric, 48));
+    names.emplace_back("superquadric_node_" + std::to_string(id), Eigen::Vector4d(0.95, 0.75, 0.30, 0.35));
+  }
+  for (std::size_t i = 0; i < result.grasps.size(); ++i) {
+    const planner::Grasp& g = result.grasps[i];
+    meshes.push_back(hand::HandMesh(model.hand(), g.result.joint_values, g.result.X_OH));
+    names.emplace_back("grasp_" + std::to_string(i + 1) + "_eps_" + Fixed(g.epsilon, 3), RankColour(i));
+  }
+  std::vector<geometry::SceneMesh> scene;
+  for (std::size_t i = 0; i < meshes.size(); ++i) scene.push_back({names[i].first, &meshes[i], names[i].second});
+  geometry::SaveScene(scene, file);
+}
+
+}  // namespace
+
+void RegisterPlan(CLI::App& app) {
+  auto opts = std::make_shared<PlanOptions>();
+  auto& c = opts->config;
+  CLI::App* cmd = app.add_subcommand("plan", "Plan stable grasps on a mesh: decompose, sample candidates on the tree, "
+                                             "simulate, rank");
+  cmd->add_option("mesh", opts->mesh, "Mesh file (any format assimp reads)")->required();
+  cmd->add_option("--units", opts->units, "Length unit of the file's coordinates")
+      ->check(CLI::IsMember({"m", "cm", "mm", "in"}))
+      ->default_val("m");
+  cmd->add_option("--leaves", c.decomposition.leaves, "n: leaves of the decomposition tree")->default_val(6);
+  cmd->add_option("--mode", opts->mode, "greedy (stop at the first level reaching the threshold), full (all 2n-1 "
+                                        "nodes) or level=K (the K-part decomposition only)")
+      ->default_val("greedy");
+  cmd->add_option("--threshold", c.threshold, "ε of a stable grasp (and greedy's stop)")->default_val(0.1);
+  cmd->add_option("--top", c.top, "Distinct grasps to report")->default_val(10);
+  cmd->add_option("--threads", c.threads, "Simulation threads (0: one per core); results do not depend on it")
+      ->default_val(0);
+  cmd->add_option("--spacing", c.candidates.spacing, "Approach points on each superquadric, m apart")
+      ->default_val(c.candidates.spacing);
+  cmd->add_option("--standoff", c.candidates.standoff, "Start distance of the palm off the superquadric, m")
+      ->default_val(c.candidates.standoff);
+  cmd->add_option("--mu", c.simulation.mu, "Friction coefficient (rubber on plastic: 1.0)")->default_val(1.0);
+  cmd->add_option("--points", c.decomposition.sample_points, "Surface points for the decomposition")
+      ->default_val(c.decomposition.sample_points);
+  cmd->add_option("--seed", c.decomposition.seed, "Seed of the surface sampling")->default_val(1);
+  cmd->add_option("--hand", opts->hand, "Hand grasp config (YAML); default the Barrett hand");
+  cmd->add_option("-o,--output", opts->output, "Directory for grasps.json, grasps.pb and scene.glb");
+  cmd->add_option("--cache", opts->cache_dir, "Decomposition cache directory");
+  cmd->add_flag("--no-cache", opts->no_cache, "Neither read nor write the decomposition cache");
+  cmd->callback([opts]() {
+    auto& config = opts->config;
+    std::tie(config.mode, config.level) = planner::ParseMode(opts->mode);
+    config.Validate();
+    geometry::LoadOptions load;
+    load.unit = geometry::ParseLengthUnit(opts->units);
+    geometry::LoadedMesh loaded = geometry::LoadMesh(opts->mesh, load);
+    auto hand = std::make_shared<const hand::HandModel>(
+        hand::HandModel::Load(opts->hand.empty() ? hand::HandConfigPath("barrett") : std::filesystem::path(opts->hand)));
+
+    std::unique_ptr<archive::Cache> cache;
+    if (!opts->no_cache) {
+      cache = std::make_unique<archive::Cache>(opts->cache_dir.empty() ? archive::DefaultCacheDir()
+                                                                       : std::filesystem::path(opts->cache_dir));
+    }
+    Progress progress("plan");
+    progress.Update("decomposing");
+    const archive::CachedDecomposition decomposition =
+        archive::DecomposeCached(loaded.mesh, config.decomposition, cache.get());
+    const sim::SimModel model(hand, std::move(loaded.mesh));
+    const double start = progress.Seconds();
+    const planner::PlanResult result =
+        planner::Plan(model, decomposition.tree, config, [&](const planner::PlanProgress& p) {
+          const double rate = p.simulated / std::max(1e-9, progress.Seconds() - start);
+          std::ostringstream s;
+          s << "level " << p.level << " (" << p.round << "/" << p.rounds << "): " << p.done << "/" << p.total
+            << " candidates, best ε " << Fixed(p.best_epsilon, 3) << ", " << Fixed(rate, 0) << " sim/s";
+          progress.Update(s.str());
+        });
+    progress.Finish();
+
+    std::cout << opts->mesh << ": tree of " << decomposition.tree.nodes.size() << " superquadrics"
+              << (decomposition.from_cache ? " (from the cache)" : "") << ", mode "
+              << planner::ModeString(config.mode, config.level) << ", threshold " << config.threshold << "\n";
+    PrintGrasps(result, std::cout);
+    if (!opts->output.empty()) {
+      const std::filesystem::path dir = opts->output;
+      std::filesystem::create_directories(dir);
+      const archive::GraspPlan plan = archive::ToProto(model, decomposition.tree, config, result, opts->mesh);
+      std::ofstream json(dir / "grasps.json");
+      json << archive::ToJson(plan);
+      if (!json) throw std::runtime_error((dir / "grasps.json").string() + ": cannot write");
+      archive::WriteBinary(dir / "grasps.pb", plan);
+      WriteScene(dir / "scene.glb", model, decomposition.tree, result);
+      std::cout << "wrote " << (dir / "grasps.json").string() << ", grasps.pb and scene.glb (object, leaf "
+                << "superquadrics, the hand at each grasp)\n";
+    }
+  });
+}
+
+}  // namespace dtgrasp::cli

@@ -1,0 +1,222 @@
+#include "planner/candidates.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <set>
+
+#include "fixture/fixture.h"
+#include "hand/hand_model.h"
+
+namespace dtgrasp::planner {
+namespace {
+
+constexpr double kInch = 0.0254;
+
+hand::GraspSettings Barrett() {
+  static const hand::HandModel hand = hand::HandModel::Load(hand::HandConfigPath("barrett"));
+  return hand.settings();
+}
+
+// An elongated, rounded-box superquadric, turned and moved off the origin so that S and O differ.
+superquadric::Superquadric TestSuperquadric(double e1 = 0.5, double e2 = 0.8) {
+  superquadric::Superquadric sq;
+  sq.a = Eigen::Vector3d(0.04, 0.03, 0.07);
+  sq.e1 = e1;
+  sq.e2 = e2;
+  sq.X_OS = Eigen::Translation3d(0.01, -0.02, 0.05) *
+            Eigen::AngleAxisd(0.4, Eigen::Vector3d(1.0, 2.0, 3.0).normalized());
+  return sq;
+}
+
+// The distinct approach points of the candidates (one per point index).
+std::map<int, Eigen::Vector3d> Points(const std::vector<Candidate>& candidates) {
+  std::map<int, Eigen::Vector3d> points;
+  for (const Candidate& c : candidates) points.emplace(c.id.point, c.p_OA);
+  return points;
+}
+
+TEST(CandidatesTest, ApproachPointsAreAboutTheSpacingApartOnTheSurface) {
+  const superquadric::Superquadric sq = TestSuperquadric();
+  const std::vector<Candidate> candidates = GenerateCandidates(sq, 0, 1, Barrett());
+  const std::map<int, Eigen::Vector3d> points = Points(candidates);
+  ASSERT_GT(points.size(), 20u);
+  double min_nn = std::numeric_limits<double>::infinity(), sum_nn = 0.0;
+  for (const auto& [i, p] : points) {
+    EXPECT_NEAR(sq.InsideOutside(p), 1.0, 1e-6) << "point " << i << " is not on the surface";
+    double nn = std::numeric_limits<double>::infinity();
+    for (const auto& [j, q] : points)
+      if (j != i) nn = std::min(nn, (p - q).norm());
+    min_nn = std::min(min_nn, nn);
+    sum_nn += nn;
+  }
+  const double mean_nn = sum_nn / static_cast<double>(points.size());
+  // Poisson-disk: no two closer than the spacing (to the sampler's projection error), and
+  // a near-maximal packing puts the nearest neighbour not much farther.
+  EXPECT_GT(min_nn, 0.97 * kInch);
+  EXPECT_GT(mean_nn, 1.0 * kInch);
+  EXPECT_LT(mean_nn, 1.35 * kInch);
+  // Point indices are 0..N-1 without gaps.
+  EXPECT_EQ(points.begin()->first, 0);
+  EXPECT_EQ(points.rbegin()->first, static_cast<int>(points.size()) - 1);
+}
+
+TEST(CandidatesTest, ThreeOrientationsPerPointWithThumbsOrthogonalToTheApproach) {
+  const superquadric::Superquadric sq = TestSuperquadric();
+  const hand::GraspSettings settings = Barrett();
+  CandidateConfig config;
+  const std::vector<Candidate> candidates = GenerateCandidates(sq, 4, 3, settings, config);
+  const Eigen::Matrix3d R_OS = sq.X_OS.linear();
+  const double same_thumb = std::cos(config.duplicate_thumb_deg * std::numbers::pi / 180);
+  std::map<int, std::vector<const Candidate*>> by_point;
+  for (const Candidate& c : candidates) by_point[c.id.point].push_back(&c);
+  int points_with_three = 0;
+  for (const auto& [i, group] : by_point) {
+    SCOPED_TRACE("point " + std::to_string(i));
+    const Eigen::Vector3d approach = -sq.Normal(group.front()->p_OA);
+    std::vector<Eigen::Vector3d> thumbs;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d cross = approach.cross(R_OS.col(k));
+      if (cross.norm() < config.min_cross) continue;
+      bool duplicate = false;
+      for (const Eigen::Vector3d& t : thumbs)
+        duplicate = duplicate || t.dot(cross.normalized()) >= same_thumb;
+      if (!duplicate) thumbs.push_back(cross.normalized());
+    }
+    EXPECT_EQ(group.size(), thumbs.size());
+    points_with_three += group.size() == 3;
+    for (const Candidate* c : group) {
+      EXPECT_EQ(c->id.node, 4);
+      EXPECT_EQ(c->level, 3);
+      EXPECT_LT((c->approach_O - approach).norm(), 1e-9);
+      EXPECT_NEAR(c->thumb_O.norm(), 1.0, 1e-12);
+      EXPECT_NEAR(c->thumb_O.dot(c->approach_O), 0.0, 1e-12);
+      // The thumb is the normalised cross product with its principal axis.
+      const Eigen::Vector3d cross = approach.cross(R_OS.col(c->id.orientation));
+      EXPECT_LT((c->thumb_O - cross.normalized()).norm(), 1e-9);
+      // The start pose: the hand's axes land on the approach and the thumb, right-handed,
+      // its origin `standoff` out along the normal.
+      const Eigen::Matrix3d R_OH = c->X_OH.linear();
+      EXPECT_NEAR(R_OH.determinant(), 1.0, 1e-12);
+      EXPECT_LT((R_OH.transpose() * R_OH - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+      EXPECT_LT((R_OH * settings.approach_axis_H - c->approach_O).norm(), 1e-12);
+      EXPECT_LT((R_OH * settings.thumb_axis_H - c->thumb_O).norm(), 1e-12);
+      EXPECT_LT((c->X_OH.translation() - (c->p_OA + config.standoff * c->nhat_OA)).norm(), 1e-12);
+      EXPECT_DOUBLE_EQ(c->spread, settings.spread_preset);
+    }
+    // The orientations at one point are different thumbs (opposite ones are different
+    // grasps: the hand turned half a turn).
+    for (std::size_t a = 0; a < group.size(); ++a)
+      for (std::size_t b = a + 1; b < group.size(); ++b) {
+        EXPECT_LT(group[a]->thumb_O.dot(group[b]->thumb_O), same_thumb);
+      }
+  }
+  EXPECT_GT(points_with_three, static_cast<int>(by_point.size()) / 2);
+}
+
+TEST(CandidatesTest, AnAxisAlongTheApproachIsSkipped) {
+  // A nearly box-shaped superquadric: on the middle of a flat face the approach is the
+  // face's axis, whose cross product vanishes: two orientations, the other two axes.
+  superquadric::Superquadric sq;
+  sq.a = Eigen::Vector3d(0.05, 0.06, 0.07);
+  sq.e1 = sq.e2 = 0.1;
+  const std::vector<Candidate> candidates = GenerateCandidates(sq, 0, 1, Barrett());
+  std::map<int, std::set<int>> orientations;
+  for (const Candidate& c : candidates) orientations[c.id.point].insert(c.id.orientation);
+  int face_points = 0;
+  for (const auto& [i, ks] : orientations) {
+    const Candidate& c = *std::find_if(candidates.begin(), candidates.end(),
+                                       [&](const Candidate& x) { return x.id.point == i; });
+    for (int axis = 0; axis < 3; ++axis) {
+      if (std::abs(c.nhat_OA[axis]) > 0.999) {
+        ++face_points;
+        EXPECT_EQ(ks.size(), 2u) << "point " << i;
+        EXPECT_EQ(ks.count(axis), 0u) << "point " << i;
+      }
+    }
+  }
+  EXPECT_GT(face_points, 10);
+}
+
+TEST(CandidatesTest, IdsAndCandidatesAreStable) {
+  const superquadric::Superquadric sq = TestSuperquadric(1.2, 0.4);
+  const std::vector<Candidate> a = GenerateCandidates(sq, 7, 4, Barrett());
+  const std::vector<Candidate> b = GenerateCandidates(sq, 7, 4, Barrett());
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_FALSE(a.empty());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].id, b[i].id);
+    EXPECT_EQ(a[i].X_OH.matrix(), b[i].X_OH.matrix());  // bitwise
+    EXPECT_EQ(a[i].p_OA, b[i].p_OA);
+    if (i > 0) {
+      EXPECT_LT(a[i - 1].id, a[i].id);
+      EXPECT_LT(a[i - 1].id.Key(), a[i].id.Key());
+    }
+  }
+  // The node id only labels: another node with the same superquadric gets the same points.
+  const std::vector<Candidate> c = GenerateCandidates(sq, 2, 2, Barrett());
+  ASSERT_EQ(c.size(), a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(c[i].id.point, a[i].id.point);
+    EXPECT_EQ(c[i].id.orientation, a[i].id.orientation);
+    EXPECT_EQ(c[i].X_OH.matrix(), a[i].X_OH.matrix());
+  }
+  EXPECT_EQ((CandidateId{3, 17, 1}.ToString()), "3/17/1");
+  EXPECT_EQ((CandidateId{3, 17, 1}.Key()), (std::uint64_t{3} << 40) | (17u << 8) | 1u);
+}
+
+TEST(CandidatesTest, SpacingAndSpreadAreConfigurable) {
+  const superquadric::Superquadric sq = TestSuperquadric();
+  CandidateConfig coarse;
+  coarse.spacing = 2 * kInch;
+  coarse.spread = 0.5;
+  const std::vector<Candidate> dense = GenerateCandidates(sq, 0, 1, Barrett());
+  const std::vector<Candidate> sparse = GenerateCandidates(sq, 0, 1, Barrett(), coarse);
+  const double ratio = static_cast<double>(Points(dense).size()) / static_cast<double>(Points(sparse).size());
+  EXPECT_GT(ratio, 2.5);  // about 4 (area / spacing^2)
+  EXPECT_LT(ratio, 6.0);
+  for (const Candidate& c : sparse) EXPECT_EQ(c.spread, 0.5);
+}
+
+TEST(CandidatesTest, HandRotationFollowsTheHandsAxes) {
+  hand::GraspSettings settings;
+  settings.approach_axis_H = Eigen::Vector3d::UnitX();
+  settings.thumb_axis_H = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d approach = Eigen::Vector3d(1, 1, 0).normalized(), thumb = Eigen::Vector3d(0, 0, -1);
+  const Eigen::Matrix3d R_OH = HandRotation(settings, approach, thumb);
+  EXPECT_NEAR(R_OH.determinant(), 1.0, 1e-12);
+  EXPECT_LT((R_OH * settings.approach_axis_H - approach).norm(), 1e-12);
+  EXPECT_LT((R_OH * settings.thumb_axis_H - thumb).norm(), 1e-12);
+  DTGRASP_EXPECT_THROWS_MESSAGE(HandRotation(settings, approach, approach), std::invalid_argument,
+                                "orthogonal");
+}
+
+TEST(CandidatesTest, BadConfigNamesTheField) {
+  const superquadric::Superquadric sq = TestSuperquadric();
+  CandidateConfig c;
+  c.spacing = 0.0;
+  DTGRASP_EXPECT_THROWS_MESSAGE(GenerateCandidates(sq, 0, 1, Barrett(), c), std::invalid_argument,
+                                "CandidateConfig.spacing");
+  c = {};
+  c.standoff = -0.01;
+  DTGRASP_EXPECT_THROWS_MESSAGE(c.Validate(), std::invalid_argument, "CandidateConfig.standoff");
+  c = {};
+  c.min_cross = 1.0;
+  DTGRASP_EXPECT_THROWS_MESSAGE(c.Validate(), std::invalid_argument, "CandidateConfig.min_cross");
+  c = {};
+  c.duplicate_thumb_deg = 90.0;
+  DTGRASP_EXPECT_THROWS_MESSAGE(c.Validate(), std::invalid_argument, "CandidateConfig.duplicate_thumb_deg");
+  c = {};
+  c.spread = std::nan("");
+  DTGRASP_EXPECT_THROWS_MESSAGE(c.Validate(), std::invalid_argument, "CandidateConfig.spread");
+  superquadric::Superquadric bad = sq;
+  bad.a.x() = -1.0;
+  EXPECT_THROW(GenerateCandidates(bad, 0, 1, Barrett()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace dtgrasp::planner

@@ -1,0 +1,416 @@
+#include "planner/planner.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include "fixture/fixture.h"
+#include "objects/procedural.h"
+
+namespace dtgrasp::planner {
+namespace {
+
+std::shared_ptr<const hand::HandModel> Barrett() {
+  static const auto hand =
+      std::make_shared<const hand::HandModel>(hand::HandModel::Load(hand::HandConfigPath("barrett")));
+  return hand;
+}
+
+// A procedural object with its simulation model and n = 6 tree, made once per test binary.
+struct Scene {
+  std::unique_ptr<sim::SimModel> model;
+  superquadric::DecompositionTree tree;
+  double decompose_seconds = 0.0;
+};
+
+const Scene& GetScene(const std::string& name) {
+  static std::map<std::string, Scene> scenes;
+  static std::mutex mutex;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto it = scenes.find(name);
+  if (it == scenes.end()) {
+    Scene s;
+    const geometry::TriangleMesh mesh = objects::MakeObject(name);
+    const auto t0 = std::chrono::steady_clock::now();
+    s.tree = superquadric::DecomposeMesh(mesh, PlannerConfig{}.decomposition);
+    s.decompose_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    s.model = std::make_unique<sim::SimModel>(Barrett(), mesh);
+    it = scenes.emplace(name, std::move(s)).first;
+  }
+  return it->second;
+}
+
+// Defaults with two threads (the tests' limit) and no volumes (seconds each, qhull).
+PlannerConfig TestConfig(Mode mode = Mode::kGreedy, int level = 0) {
+  PlannerConfig c;
+  c.mode = mode;
+  c.level = level;
+  c.threads = 2;
+  c.compute_volume = false;
+  return c;
+}
+
+std::set<int> NodesSimulated(const PlanResult& r) {
+  std::set<int> nodes;
+  for (const Evaluation& e : r.evaluations) nodes.insert(e.candidate.id.node);
+  return nodes;
+}
+
+void ExpectStatsConsistent(const PlanResult& r, double threshold) {
+  const PlanStats& s = r.stats;
+  std::size_t generated = 0, simulated = 0;
+  for (const LevelStats& l : s.levels) {
+    generated += l.generated;
+    simulated += l.simulated;
+    EXPECT_EQ(l.simulated, l.start_in_collision + l.missed + l.not_force_closure + l.force_closure);
+    EXPECT_LE(l.stable, l.force_closure);
+  }
+  EXPECT_EQ(s.generated, generated);
+  EXPECT_EQ(s.simulated, simulated);
+  EXPECT_EQ(s.simulated, r.evaluations.size());
+  EXPECT_EQ(s.force_closure, r.ranking.size());
+  std::size_t stable = 0;
+  for (const Evaluation& e : r.evaluations) stable += e.force_closure() && e.epsilon() >= threshold;
+  EXPECT_EQ(s.stable, stable);
+  EXPECT_LE(s.distinct_stable, s.distinct);
+  EXPECT_LE(s.distinct, s.force_closure);
+  // The ranking: force-closure grasps by ε descending, ties by id.
+  for (std::size_t k = 1; k < r.ranking.size(); ++k) {
+    const Evaluation& a = r.evaluations[r.ranking[k - 1]];
+    const Evaluation& b = r.evaluations[r.ranking[k]];
+    EXPECT_TRUE(a.epsilon() > b.epsilon() || (a.epsilon() == b.epsilon() && a.candidate.id < b.candidate.id));
+  }
+  if (!r.ranking.empty()) {
+    EXPECT_EQ(r.evaluations[r.ranking.front()].epsilon(), s.best_epsilon);
+  }
+}
+
+// --- modes -------------------------------------------------------------------------------
+
+TEST(PlannerTest, GreedyStopsAtLevelOneWhenTheRootSuffices) {
+  const Scene& scene = GetScene("sphere");
+  const PlanResult r = Plan(*scene.model, scene.tree, TestConfig(Mode::kGreedy));
+  ASSERT_EQ(r.stats.levels.size(), 1u);
+  EXPECT_EQ(r.stats.levels[0].level, 1);
+  EXPECT_EQ(r.stats.levels[0].nodes, std::vector<int>{0});
+  EXPECT_TRUE(r.stats.greedy_stopped);
+  EXPECT_GE(r.stats.best_epsilon, 0.1);
+  EXPECT_EQ(NodesSimulated(r), std::set<int>{0});
+  ExpectStatsConsistent(r, 0.1);
+}
+
+TEST(PlannerTest, GreedyGoesOnWhileNoLevelReachesTheThreshold) {
+  const Scene& scene = GetScene("l_bracket");
+  PlannerConfig c = TestConfig(Mode::kGreedy);
+  c.threshold = 5.0;  // unreachable: ε <= 1
+  const PlanResult r = Plan(*scene.model, scene.tree, c);
+  EXPECT_EQ(r.stats.levels.size(), 6u);
+  EXPECT_FALSE(r.stats.greedy_stopped);
+  EXPECT_EQ(r.stats.stable, 0u);
+  EXPECT_EQ(NodesSimulated(r).size(), 11u);
+}
+
+TEST(PlannerTest, FullSimulatesCandidatesFromAllNodes) {
+  const Scene& scene = GetScene("mug");
+  const PlanResult r = Plan(*scene.model, scene.tree, TestConfig(Mode::kFull));
+  ASSERT_EQ(r.stats.levels.size(), 6u);
+  for (int level = 1; level <= 6; ++level) {
+    EXPECT_EQ(r.stats.levels[level - 1].level, level);
+    EXPECT_EQ(r.stats.levels[level - 1].nodes, scene.tree.NodesOfLevel(level));
+  }
+  std::set<int> all;
+  for (int n = 0; n < 11; ++n) all.insert(n);
+  EXPECT_EQ(NodesSimulated(r), all);
+  EXPECT_FALSE(r.stats.greedy_stopped);
+  // Planning order: level by level, then candidate id.
+  for (std::size_t i = 1; i < r.evaluations.size(); ++i) {
+    const Candidate& a = r.evaluations[i - 1].candidate;
+    const Candidate& b = r.evaluations[i].candidate;
+    EXPECT_TRUE(a.level < b.level || (a.level == b.level && a.id < b.id))
+        << a.id.ToString() << " " << b.id.ToString();
+  }
+  for (const Evaluation& e : r.evaluations)
+    EXPECT_EQ(e.candidate.level, scene.tree.nodes[e.candidate.id.node].level);
+  ExpectStatsConsistent(r, 0.1);
+}
+
+TEST(PlannerTest, LevelKPlansOnlyThatLevelsDecomposition) {
+  const Scene& scene = GetScene("mug");
+  for (int k : {1, 3, 6}) {
+    SCOPED_TRACE("level " + std::to_string(k));
+    const PlanResult r = Plan(*scene.model, scene.tree, TestConfig(Mode::kLevel, k));
+    ASSERT_EQ(r.stats.levels.size(), 1u);
+    EXPECT_EQ(r.stats.levels[0].level, k);
+    const std::vector<int> parts = scene.tree.PartsAtLevel(k);
+    EXPECT_EQ(r.stats.levels[0].nodes, parts);
+    EXPECT_EQ(NodesSimulated(r), std::set<int>(parts.begin(), parts.end()));
+    ExpectStatsConsistent(r, 0.1);
+  }
+}
+
+TEST(PlannerTest, SimulationBudgetCutsThePlanInOrder) {
+  const Scene& scene = GetScene("mug");
+  PlannerConfig c = TestConfig(Mode::kFull);
+  const PlanResult full = Plan(*scene.model, scene.tree, c);
+  c.max_simulations = 150;
+  const PlanResult cut = Plan(*scene.model, scene.tree, c);
+  EXPECT_EQ(cut.stats.simulated, 150u);
+  EXPECT_TRUE(cut.stats.budget_reached);
+  ASSERT_EQ(cut.evaluations.size(), 150u);
+  for (std::size_t i = 0; i < 150; ++i) {
+    EXPECT_EQ(cut.evaluations[i].candidate.id, full.evaluations[i].candidate.id);
+    EXPECT_EQ(cut.evaluations[i].epsilon(), full.evaluations[i].epsilon());
+  }
+  EXPECT_GT(cut.stats.levels.back().generated, cut.stats.levels.back().simulated);
+  ExpectStatsConsistent(cut, 0.1);
+}
+
+// --- ranking and the reported grasps -----------------------------------------------------
+
+TEST(PlannerTest, ReportedGraspsAreDistinctLeadersAndReevaluateTheSame) {
+  const Scene& scene = GetScene("box");
+  PlannerConfig c = TestConfig(Mode::kFull);
+  c.top = 5;
+  c.compute_volume = true;
+  const PlanResult r = Plan(*scene.model, scene.tree, c);
+  ASSERT_EQ(r.grasps.size(), 5u);
+  std::size_t clustered = 0;
+  sim::SimData data(*scene.model);
+  for (std::size_t k = 0; k < r.grasps.size(); ++k) {
+    const Grasp& g = r.grasps[k];
+    SCOPED_TRACE("grasp " + std::to_string(k) + " " + g.id.ToString());
+    EXPECT_EQ(g.rank, static_cast<int>(k));
+    EXPECT_EQ(g.node, g.id.node);
+    EXPECT_EQ(g.level, scene.tree.nodes[g.node].level);
+    EXPECT_EQ(g.stable, g.epsilon >= c.threshold);
+    EXPECT_EQ(g.epsilon, g.result.epsilon);
+    EXPECT_TRUE(g.result.force_closure);
+    EXPECT_FALSE(g.result.contacts.empty());
+    ASSERT_TRUE(g.volume.has_value());
+    EXPECT_GT(*g.volume, 0.0);
+    EXPECT_EQ(g.result.volume, g.volume);
+    if (k > 0) {
+      EXPECT_LE(g.epsilon, r.grasps[k - 1].epsilon);
+    }
+    for (std::size_t j = 0; j < k; ++j) {
+      EXPECT_FALSE(SameGrasp({g.result.X_OH, g.result.joint_values},
+                             {r.grasps[j].result.X_OH, r.grasps[j].result.joint_values}, c.distinct));
+    }
+    clustered += g.cluster_size;
+    // The request alone reproduces the grasp (what `dtgrasp evaluate` does).
+    const sim::EvalResult again = sim::Evaluate(*scene.model, data, g.request);
+    EXPECT_EQ(again.epsilon, g.epsilon);
+    EXPECT_EQ(again.X_OH.matrix(), g.result.X_OH.matrix());
+    EXPECT_EQ(again.joint_values, g.result.joint_values);
+    EXPECT_EQ(g.request.X_OH.matrix(), g.candidate.X_OH.matrix());
+  }
+  EXPECT_EQ(r.grasps.front().epsilon, r.stats.best_epsilon);
+  EXPECT_LE(clustered, r.stats.force_closure);
+  ExpectStatsConsistent(r, c.threshold);
+}
+
+// Everything but the timings.
+void ExpectSamePlan(const PlanResult& a, const PlanResult& b) {
+  ASSERT_EQ(a.evaluations.size(), b.evaluations.size());
+  for (std::size_t i = 0; i < a.evaluations.size(); ++i) {
+    const Evaluation &x = a.evaluations[i], &y = b.evaluations[i];
+    ASSERT_EQ(x.candidate.id, y.candidate.id) << i;
+    EXPECT_EQ(x.result.status, y.result.status) << i;
+    EXPECT_EQ(x.result.epsilon, y.result.epsilon) << i;
+    EXPECT_EQ(x.result.X_OH.matrix(), y.result.X_OH.matrix()) << i;
+    EXPECT_EQ(x.result.joint_values, y.result.joint_values) << i;
+  }
+  EXPECT_EQ(a.ranking, b.ranking);
+  ASSERT_EQ(a.grasps.size(), b.grasps.size());
+  for (std::size_t k = 0; k < a.grasps.size(); ++k) {
+    const Grasp &x = a.grasps[k], &y = b.grasps[k];
+    EXPECT_EQ(x.id, y.id) << k;
+    EXPECT_EQ(x.epsilon, y.epsilon) << k;
+    EXPECT_EQ(x.volume, y.volume) << k;
+    EXPECT_EQ(x.cluster_size, y.cluster_size) << k;
+    EXPECT_EQ(x.result.X_OH.matrix(), y.result.X_OH.matrix()) << k;
+    EXPECT_EQ(x.result.joint_values, y.result.joint_values) << k;
+    ASSERT_EQ(x.result.contacts.size(), y.result.contacts.size()) << k;
+    for (std::size_t j = 0; j < x.result.contacts.size(); ++j) {
+      EXPECT_EQ(x.result.contacts[j].p_OC, y.result.contacts[j].p_OC);
+      EXPECT_EQ(x.result.contacts[j].link, y.result.contacts[j].link);
+    }
+  }
+  ASSERT_EQ(a.stats.levels.size(), b.stats.levels.size());
+  for (std::size_t l = 0; l < a.stats.levels.size(); ++l) {
+    const LevelStats &x = a.stats.levels[l], &y = b.stats.levels[l];
+    EXPECT_EQ(x.nodes, y.nodes);
+    EXPECT_EQ(x.generated, y.generated);
+    EXPECT_EQ(x.simulated, y.simulated);
+    EXPECT_EQ(x.start_in_collision, y.start_in_collision);
+    EXPECT_EQ(x.missed, y.missed);
+    EXPECT_EQ(x.not_force_closure, y.not_force_closure);
+    EXPECT_EQ(x.stable, y.stable);
+    EXPECT_EQ(x.best_epsilon, y.best_epsilon);
+  }
+  EXPECT_EQ(a.stats.distinct, b.stats.distinct);
+  EXPECT_EQ(a.stats.distinct_stable, b.stats.distinct_stable);
+}
+
+TEST(PlannerTest, ResultIsTheSameWithOneAndTwoThreadsAndAcrossRuns) {
+  const Scene& scene = GetScene("mug");
+  PlannerConfig c = TestConfig(Mode::kFull);
+  c.compute_volume = true;
+  c.top = 3;
+  c.threads = 1;
+  const PlanResult one = Plan(*scene.model, scene.tree, c);
+  c.threads = 2;
+  const PlanResult two = Plan(*scene.model, scene.tree, c);
+  const PlanResult again = Plan(*scene.model, scene.tree, c);
+  EXPECT_EQ(one.stats.threads, 1);
+  EXPECT_EQ(two.stats.threads, 2);
+  ASSERT_FALSE(one.grasps.empty());
+  {
+    SCOPED_TRACE("1 vs 2 threads");
+    ExpectSamePlan(one, two);
+  }
+  {
+    SCOPED_TRACE("two runs");
+    ExpectSamePlan(two, again);
+  }
+}
+
+TEST(PlannerTest, ProgressReportsEveryRoundAndSimulation) {
+  const Scene& scene = GetScene("l_bracket");
+  std::vector<PlanProgress> calls;
+  const PlanResult r = Plan(*scene.model, scene.tree, TestConfig(Mode::kFull),
+                            [&](const PlanProgress& p) { calls.push_back(p); });
+  ASSERT_EQ(calls.size(), r.stats.levels.size() + r.stats.simulated);
+  std::size_t simulated = 0;
+  double best = 0.0;
+  for (const PlanProgress& p : calls) {
+    EXPECT_EQ(p.rounds, 6);
+    const LevelStats& l = r.stats.levels[static_cast<std::size_t>(p.round - 1)];
+    EXPECT_EQ(p.level, l.level);
+    EXPECT_EQ(p.total, l.simulated);
+    EXPECT_LE(p.done, p.total);
+    EXPECT_GE(p.simulated, simulated);
+    EXPECT_GE(p.best_epsilon, best);
+    simulated = p.simulated;
+    best = p.best_epsilon;
+  }
+  EXPECT_EQ(calls.back().done, calls.back().total);
+  EXPECT_EQ(calls.back().simulated, r.stats.simulated);
+  EXPECT_EQ(calls.back().best_epsilon, r.stats.best_epsilon);
+}
+
+TEST(PlannerTest, AnExceptionInTheCallbackStopsThePlan) {
+  const Scene& scene = GetScene("l_bracket");
+  for (int threads : {1, 2}) {
+    PlannerConfig c = TestConfig(Mode::kFull);
+    c.threads = threads;
+    int calls = 0;
+    DTGRASP_EXPECT_THROWS_MESSAGE(Plan(*scene.model, scene.tree, c,
+                                       [&](const PlanProgress&) {
+                                         if (++calls == 20) throw std::runtime_error("stop here");
+                                       }),
+                                  std::runtime_error, "stop here");
+  }
+}
+
+// --- bad input -----------------------------------------------------------------------------
+
+TEST(PlannerTest, BadConfigIsAClearError) {
+  const Scene& scene = GetScene("sphere");
+  PlannerConfig c = TestConfig();
+  c.decomposition.leaves = 0;
+  DTGRASP_EXPECT_THROWS_MESSAGE(c.Validate(), std::invalid_argument, "leaves");
+  c = TestConfig();
+  c.threshold = -0.1;
+  DTGRASP_EXPECT_THROWS_MESSAGE(Plan(*scene.model, scene.tree, c), std::invalid_argument,
+                                "PlannerConfig.threshold");
+  c = TestConfig(Mode::kLevel, 0);
+  DTGRASP_EXPECT_THROWS_MESSAGE(c.Validate(), std::invalid_argument, "PlannerConfig.level");
+  c = TestConfig(Mode::kLevel, 7);
+  DTGRASP_EXPECT_THROWS_MESSAGE(c.Validate(), std::invalid_argument, "PlannerConfig.level");
+  c = TestConfig();
+  c.top = -1;
+  DTGRASP_EXPECT_THROWS_MESSAGE(c.Validate(), std::invalid_argument, "PlannerConfig.top");
+  c = TestConfig();
+  c.threads = -2;
+  DTGRASP_EXPECT_THROWS_MESSAGE(c.Validate(), std::invalid_argument, "PlannerConfig.threads");
+  c = TestConfig();
+  c.candidates.spacing = -1.0;
+  DTGRASP_EXPECT_THROWS_MESSAGE(c.Validate(), std::invalid_argument, "CandidateConfig.spacing");
+  c = TestConfig();
+  c.distinct.position_tolerance = std::nan("");
+  DTGRASP_EXPECT_THROWS_MESSAGE(c.Validate(), std::invalid_argument, "DistinctConfig.position_tolerance");
+  c = TestConfig();
+  c.simulation.mu = -1.0;
+  DTGRASP_EXPECT_THROWS_MESSAGE(c.Validate(), std::invalid_argument, "PlannerConfig.simulation.mu");
+  // A tree of another size than the config says.
+  c = TestConfig();
+  c.decomposition.leaves = 4;
+  DTGRASP_EXPECT_THROWS_MESSAGE(Plan(*scene.model, scene.tree, c), std::invalid_argument, "6 leaves");
+}
+
+TEST(PlannerTest, ModeStrings) {
+  EXPECT_EQ(ParseMode("greedy"), std::make_pair(Mode::kGreedy, 0));
+  EXPECT_EQ(ParseMode("full"), std::make_pair(Mode::kFull, 0));
+  EXPECT_EQ(ParseMode("level=3"), std::make_pair(Mode::kLevel, 3));
+  EXPECT_EQ(ModeString(Mode::kLevel, 3), "level=3");
+  EXPECT_EQ(ModeString(Mode::kGreedy, 0), "greedy");
+  for (const char* bad : {"", "level=", "level=0", "level=-1", "level=2x", "Greedy", "levels=2"}) {
+    DTGRASP_EXPECT_THROWS_MESSAGE(ParseMode(bad), std::invalid_argument, "greedy, full, level=K");
+  }
+}
+
+// --- the product's promise ------------------------------------------------------------------
+
+class ProceduralObjectTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ProceduralObjectTest, GreedyFindsAStableDistinctGrasp) {
+  const Scene& scene = GetScene(GetParam());
+  const PlannerConfig c = TestConfig(Mode::kGreedy);  // n = 6, 25.4 mm, 80 mm, ε >= 0.1
+  const PlanResult r = Plan(*scene.model, scene.tree, c);
+  ASSERT_FALSE(r.grasps.empty());
+  EXPECT_GE(r.grasps.front().epsilon, 0.1);
+  EXPECT_GE(r.stats.distinct_stable, 1u);
+  ExpectStatsConsistent(r, c.threshold);
+  std::printf(
+      "[ %-9s ] greedy: levels %zu, simulated %zu (collision %zu, missed %zu, not fc %zu), stable %zu, "
+      "distinct stable %zu, best eps %.3f (node %d, level %d); decompose %.2f s, plan %.2f s\n",
+      GetParam().c_str(), r.stats.levels.size(), r.stats.simulated, r.stats.start_in_collision,
+      r.stats.missed, r.stats.not_force_closure, r.stats.stable, r.stats.distinct_stable,
+      r.stats.best_epsilon, r.grasps.front().node, r.grasps.front().level, scene.decompose_seconds,
+      r.stats.seconds);
+}
+
+TEST_P(ProceduralObjectTest, FullFindsSeveralStableDistinctGrasps) {
+  const Scene& scene = GetScene(GetParam());
+  const PlannerConfig c = TestConfig(Mode::kFull);
+  const PlanResult r = Plan(*scene.model, scene.tree, c);
+  ExpectStatsConsistent(r, c.threshold);
+  // The paper shows the three best distinguishable grasps of each object.
+  ASSERT_GE(r.grasps.size(), 3u);
+  for (int k = 0; k < 3; ++k) EXPECT_GE(r.grasps[k].epsilon, 0.1) << "distinct grasp " << k;
+  std::printf(
+      "[ %-9s ] full: simulated %zu (collision %zu, missed %zu, not fc %zu), stable %zu, distinct stable "
+      "%zu, "
+      "best eps %.3f (node %d, level %d), 3rd %.3f, 10th %.3f; plan %.2f s\n",
+      GetParam().c_str(), r.stats.simulated, r.stats.start_in_collision, r.stats.missed,
+      r.stats.not_force_closure, r.stats.stable, r.stats.distinct_stable, r.stats.best_epsilon,
+      r.grasps.front().node, r.grasps.front().level, r.grasps[2].epsilon,
+      r.grasps.size() >= 10 ? r.grasps[9].epsilon : 0.0, r.stats.seconds);
+}
+
+INSTANTIATE_TEST_SUITE_P(Objects, ProceduralObjectTest,
+                         ::testing::Values("glass", "bottle", "flask", "hourglass", "mug", "box", "sphere",
+                                           "cylinder", "dumbbell", "l_bracket"),
+                         [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
+
+}  // namespace
+}  // namespace dtgrasp::planner
