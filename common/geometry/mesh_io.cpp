@@ -318,30 +318,39 @@ void SaveScene(const std::vector<SceneMesh>& meshes, const std::filesystem::path
   }
   if (meshes.empty()) throw MeshError(file + ": nothing to write");
 
+  // One child node per mesh, so that exporters keep them apart (glTF: one named mesh
+  // each); a base colour with alpha < 1 becomes the material's opacity (glTF: BLEND).
   auto scene = std::make_unique<aiScene>();
   scene->mRootNode = new aiNode("root");
   scene->mNumMeshes = static_cast<unsigned>(meshes.size());
   scene->mMeshes = new aiMesh*[scene->mNumMeshes]();
   scene->mNumMaterials = scene->mNumMeshes;
   scene->mMaterials = new aiMaterial*[scene->mNumMaterials]();
-  scene->mRootNode->mNumMeshes = scene->mNumMeshes;
-  scene->mRootNode->mMeshes = new unsigned[scene->mNumMeshes];
+  scene->mRootNode->mNumChildren = scene->mNumMeshes;
+  scene->mRootNode->mChildren = new aiNode*[scene->mNumMeshes]();
   for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
     const SceneMesh& sm = meshes[i];
     if (sm.mesh == nullptr || sm.mesh->triangles.empty()) {
       throw MeshError(file + ": scene mesh '" + sm.name + "' is empty");
     }
     sm.mesh->Validate(file + " (" + sm.name + ")");
+    const std::string name = sm.name.empty() ? "mesh_" + std::to_string(i) : sm.name;
     auto* material = new aiMaterial();
-    const aiString mat_name(sm.name.empty() ? "material" : sm.name);
+    const aiString mat_name(name);
     material->AddProperty(&mat_name, AI_MATKEY_NAME);
     const aiColor4D rgba(static_cast<float>(sm.rgba[0]), static_cast<float>(sm.rgba[1]),
-                         static_cast<float>(sm.rgba[2]), static_cast<float>(sm.rgba[3]));
+                         static_cast<float>(sm.rgba[2]), 1.0f);
     material->AddProperty(&rgba, 1, AI_MATKEY_COLOR_DIFFUSE);
     material->AddProperty(&rgba, 1, AI_MATKEY_BASE_COLOR);
+    const float opacity = static_cast<float>(sm.rgba[3]);
+    material->AddProperty(&opacity, 1, AI_MATKEY_OPACITY);
     scene->mMaterials[i] = material;
-    scene->mMeshes[i] = ToAssimp(*sm.mesh, i, sm.name);
-    scene->mRootNode->mMeshes[i] = i;
+    scene->mMeshes[i] = ToAssimp(*sm.mesh, i, name);
+    auto* node = new aiNode(name);
+    node->mParent = scene->mRootNode;
+    node->mNumMeshes = 1;
+    node->mMeshes = new unsigned[1]{i};
+    scene->mRootNode->mChildren[i] = node;
   }
 
   Assimp::Exporter exporter;
