@@ -296,12 +296,16 @@ void Shuffle(std::vector<Eigen::Isometry3d>& v, std::uint64_t seed) {
   for (std::size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[rng.Below(i)]);
 }
 
+// Simulates the first n poses. The time of each includes its share of the generation of
+// the list (generation_seconds / poses.size() per candidate, as if generated lazily: the
+// bench's ray casting is brute force over all triangles, so charging it up front would
+// measure that, not the method).
 Run Simulate(const sim::SimModel& model, const std::vector<Eigen::Isometry3d>& poses, std::size_t n,
-             double setup_seconds) {
+             double generation_seconds) {
   Run run;
+  const auto t0 = Clock::now();  // the SimData (ODE's collision tree) is counted, as in Plan
   sim::SimData data(model);
   sim::EvalRequest req;  // spread: the preset (60°), μ 1, fast ε
-  const auto t0 = Clock::now();
   for (std::size_t i = 0; i < std::min(n, poses.size()); ++i) {
     req.X_OH = poses[i];
     planner::Evaluation e;
@@ -309,7 +313,8 @@ Run Simulate(const sim::SimModel& model, const std::vector<Eigen::Isometry3d>& p
     e.candidate.X_OH = poses[i];
     e.result = sim::Evaluate(model, data, req);
     run.evals.push_back(std::move(e));
-    run.t.push_back(setup_seconds + Seconds(t0, Clock::now()));
+    run.t.push_back(generation_seconds * static_cast<double>(i + 1) / static_cast<double>(poses.size()) +
+                    Seconds(t0, Clock::now()));
   }
   return run;
 }
@@ -578,24 +583,27 @@ int main(int argc, char** argv) {
         }
     }
     std::size_t rays = 0, hits = 0, back_faces = 0, boxray_total = 0;
+    double boxray_gen = 0.0, random_gen = 0.0;
     {
       const auto t0 = Clock::now();
       std::vector<Eigen::Isometry3d> poses = BoxRayPoses(model, settings, &rays, &hits, &back_faces);
       boxray_total = poses.size();
       Shuffle(poses, 1);
-      runs["boxray"] = Simulate(model, poses, max_budget, Seconds(t0, Clock::now()));
+      boxray_gen = Seconds(t0, Clock::now());
+      runs["boxray"] = Simulate(model, poses, max_budget, boxray_gen);
     }
     {
       const auto t0 = Clock::now();
       const std::vector<Eigen::Isometry3d> poses = RandomPoses(model, settings, max_budget, 2);
-      runs["random"] = Simulate(model, poses, max_budget, Seconds(t0, Clock::now()));
+      random_gen = Seconds(t0, Clock::now());
+      runs["random"] = Simulate(model, poses, max_budget, random_gen);
     }
     csv.Row("setup", obj.name, "boxray", 0, 0, "rays", static_cast<double>(rays));
     csv.Row("setup", obj.name, "boxray", 0, 0, "candidates", static_cast<double>(boxray_total));
     csv.Row("setup", obj.name, "tree", 0, 0, "candidates", static_cast<double>(full.stats.generated));
-    std::snprintf(line, sizeof line, "%s (%zu tri; tree: %zu candidates, decomposition %.1f s; box rays: %zu rays, %zu hit (%zu on a back face), %zu candidates; watertight %s)\n",
+    std::snprintf(line, sizeof line, "%s (%zu tri; tree: %zu candidates, decomposition %.1f s; box rays: %zu rays, %zu hit (%zu on a back face), %zu candidates; watertight %s; generation box rays %.3f s, random %.3f s)\n",
                   obj.name.c_str(), model.mesh().triangles.size(), full.stats.generated, decomp_s, rays, hits,
-                  back_faces, boxray_total, model.watertight() ? "yes" : "no");
+                  back_faces, boxray_total, model.watertight() ? "yes" : "no", boxray_gen, random_gen);
     table2 << line;
     for (const char* m : {"tree", "boxray", "random"}) {
       const Run& run = runs[m];
@@ -649,9 +657,11 @@ int main(int argc, char** argv) {
               better_secondary, objects.size(), better_mean, objects.size());
 
   std::printf("\n== 2. Decomposition tree vs brute force at equal simulation budgets\n");
+  std::printf("  sims: simulations actually run at that budget (fewer when a method has fewer candidates)\n");
   std::printf("  method  budget  sims |  best  10th  mean10 | distinct stable (eps >= 0.1)\n");
   std::printf("%s", table2.str().c_str());
-  std::printf("\n   time to stable grasps, within %zu simulations ('-': not reached; time includes candidate generation)\n",
+  std::printf("\n   time to stable grasps, within %zu simulations ('-': not reached; time: the tree's from the start of Plan, candidate generation included;\n"
+              "   the baselines' simulation time plus their amortised share of candidate generation)\n",
               max_budget);
   std::printf("object     method   sims | first stable: sims  s | 10th distinct stable: sims  s\n");
   std::printf("%s", table3.str().c_str());

@@ -41,6 +41,20 @@ GraspPlan ToProto(const sim::SimModel& model, const superquadric::DecompositionT
   p->set_distinct_angle_tolerance_deg(config.distinct.angle_tolerance_deg);
   p->set_distinct_joint_tolerance_deg(config.distinct.joint_tolerance_deg);
   p->set_hand(model.hand().name());
+  const hand::HandModel& hand = model.hand();
+  const sim::EvalRequest& r = config.simulation;
+  p->set_contact_threshold(r.contact_threshold.value_or(hand.settings().contact_threshold));
+  p->set_max_travel(r.max_travel.value_or(hand.settings().max_travel));
+  p->set_approach_step(r.approach_step.value_or(sim::DefaultApproachStep(hand)));
+  p->set_close_step(r.close_step.value_or(hand.settings().close_step));
+  p->set_merge_distance(r.merge_distance.value_or(hand.settings().contact_merge_distance));
+  p->set_self_collision(r.self_collision);
+  p->set_quality_method(std::string(quality::ToString(r.quality_method)));
+  p->set_min_cross(config.candidates.min_cross);
+  p->set_duplicate_thumb_deg(config.candidates.duplicate_thumb_deg);
+  p->set_candidates_per_cell(config.candidates.candidates_per_cell);
+  p->set_candidate_seed(config.candidates.seed);
+  p->set_max_simulations(config.max_simulations);
   *out.mutable_tree() = ToProto(tree, out.input_hash(), config.decomposition);
   for (const planner::Grasp& g : result.grasps) {
     PlannedGrasp* pg = out.add_grasps();
@@ -69,6 +83,7 @@ GraspPlan ToProto(const sim::SimModel& model, const superquadric::DecompositionT
   ps->set_greedy_stopped(s.greedy_stopped);
   ps->set_threads(static_cast<std::uint32_t>(s.threads));
   ps->set_seconds(s.seconds);
+  ps->set_budget_reached(s.budget_reached);
   return out;
 }
 

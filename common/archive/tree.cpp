@@ -1,5 +1,6 @@
 #include "archive/tree.h"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "archive/convert.h"
@@ -112,12 +113,23 @@ DecompositionTree ToProto(const superquadric::DecompositionTree& tree, const std
   out.set_split_parts(static_cast<std::uint32_t>(tree.stats.split_parts));
   out.set_extra_splits(static_cast<std::uint32_t>(tree.stats.extra_splits));
   out.set_fits(static_cast<std::uint32_t>(tree.stats.fits));
+  out.set_fit_iterations(tree.stats.fit_iterations);
+  out.set_fit_points(tree.stats.fit_points);
   return out;
 }
 
 superquadric::DecompositionTree FromProto(const DecompositionTree& in) {
   superquadric::DecompositionTree tree;
   if (in.points_size() % 3 != 0) throw std::invalid_argument("tree: point coordinates not a multiple of 3");
+  for (double c : in.points())
+    if (!std::isfinite(c)) throw std::invalid_argument("tree: a point has a non-finite coordinate");
+  if (!std::isfinite(in.object_diagonal()) || !(in.object_diagonal() > 0.0)) {
+    throw std::invalid_argument("tree: object_diagonal must be a positive number");
+  }
+  if (in.has_params() && in.params().leaves() != in.leaves()) {
+    throw std::invalid_argument("tree: " + std::to_string(in.leaves()) + " leaves but made with leaves = " +
+                                std::to_string(in.params().leaves()));
+  }
   tree.leaves = static_cast<int>(in.leaves());
   tree.object_diagonal = in.object_diagonal();
   for (int i = 0; i < in.points_size(); i += 3) tree.points.emplace_back(in.points(i), in.points(i + 1), in.points(i + 2));
@@ -135,21 +147,33 @@ superquadric::DecompositionTree FromProto(const DecompositionTree& in) {
     node.superquadric = FromProto(n.superquadric());
     node.fit_error = n.fit_error();
     node.rms_distance = n.rms_distance();
-    node.fit_status = n.fit_status() == "converged" ? superquadric::FitStatus::kConverged
-                                                    : superquadric::FitStatus::kIterationLimit;
+    if (n.fit_status() == "converged") {
+      node.fit_status = superquadric::FitStatus::kConverged;
+    } else if (n.fit_status() == "iteration_limit") {
+      node.fit_status = superquadric::FitStatus::kIterationLimit;
+    } else {
+      throw std::invalid_argument("tree: node " + std::to_string(n.id()) + " has an unknown fit_status '" +
+                                  n.fit_status() + "'");
+    }
     node.point_indices.assign(n.point_indices().begin(), n.point_indices().end());
+    if (n.point_count() != node.point_indices.size()) {
+      throw std::invalid_argument("tree: node " + std::to_string(n.id()) + " says " + std::to_string(n.point_count()) +
+                                  " points but lists " + std::to_string(node.point_indices.size()));
+    }
     tree.nodes.push_back(std::move(node));
   }
   tree.stats.split_parts = in.split_parts();
   tree.stats.extra_splits = in.extra_splits();
   tree.stats.fits = in.fits();
+  tree.stats.fit_iterations = in.fit_iterations();
+  tree.stats.fit_points = in.fit_points();
   tree.Validate();
   return tree;
 }
 
 // Bumped whenever the decomposition algorithm changes what it computes for the same mesh
 // and parameters, so that caches never serve a tree of an older algorithm.
-constexpr const char* kDecompositionVersion = "decomposition/v2";
+constexpr const char* kDecompositionVersion = "decomposition/v3";
 
 std::string DecompositionKey(const geometry::TriangleMesh& mesh, const superquadric::DecompositionConfig& config) {
   std::string params;

@@ -82,7 +82,12 @@ MassProperties ComputeMassProperties(const TriangleMesh& mesh, const Topology& t
     out.model = MassProperties::Model::kShell;
     const Moments shell = ShellMoments(mesh, r);
     CentreAndInertia(shell, r, out);
-    out.volume = std::abs(SolidMoments(mesh, out.p_OCm).zeroth);
+    const double signed_volume = SolidMoments(mesh, out.p_OCm).zeroth;
+    out.volume = std::abs(signed_volume);
+    // An open but consistently oriented surface that encloses a clearly negative volume
+    // about its centroid (a scan with a few holes, wound inside out) faces inward too.
+    const double box_volume = mesh.Bounds().volume();
+    out.inverted = topology.ConsistentlyOriented() && signed_volume < -0.05 * box_volume;
   }
   for (const auto& v : mesh.vertices) out.max_radius = std::max(out.max_radius, (v - out.p_OCm).norm());
   return out;

@@ -25,8 +25,10 @@ struct MassProperties {
   /// Largest distance from Cm to a vertex, m: the torque scale of the grasp wrench space
   /// (GraspIt!'s maxRadius).
   double max_radius = 0.0;
-  /// True when the solid's signed volume came out negative (inward-facing winding); the
-  /// reported values are those of the solid with the winding flipped.
+  /// True when the triangles face inward: a solid whose signed volume came out negative
+  /// (the reported values are those of the solid with the winding flipped), or a
+  /// consistently oriented open shell enclosing a negative volume of more than 5% of its
+  /// bounding box about its centroid (e.g. a scan with holes, wound inside out).
   bool inverted = false;
 };
 

@@ -66,6 +66,12 @@ double Check(const std::string& field, double v, double lo, double hi, bool lo_o
   return v;
 }
 
+}  // namespace
+
+double DefaultApproachStep(const hand::HandModel& hand) { return 0.45 * hand.thinnest_shape(); }
+
+namespace {
+
 Settings Resolve(const hand::HandModel& hand, const EvalRequest& r) {
   const hand::GraspSettings& g = hand.settings();
   const Eigen::Matrix4d& X = r.X_OH.matrix();
@@ -81,9 +87,20 @@ Settings Resolve(const hand::HandModel& hand, const EvalRequest& r) {
   s.threshold = Check("contact_threshold", r.contact_threshold.value_or(g.contact_threshold), 0.0, 0.005, true, false);
   s.tolerance = 0.5 * s.threshold;
   s.max_travel = Check("max_travel", r.max_travel.value_or(g.max_travel), 0.0, 10.0, true, false);
-  s.approach_step = Check("approach_step", r.approach_step.value_or(0.45 * hand.thinnest_shape()), 0.0,
-                          0.5 * hand.thinnest_shape(), true, true);
-  s.close_step = Check("close_step", r.close_step.value_or(g.close_step), 0.0, 0.1, true, false);
+  // Steps: below 1e-5 the loops would run for ever (q + step == q) or near enough; above
+  // half the thinnest shape per step a link could jump wholly inside the mesh, where ODE
+  // does not see it. For the fingers that bound is on the fastest point's travel, the
+  // DOF step times the lever (sum of |ratio| x reach over the finger's joints).
+  s.approach_step = Check("approach_step", r.approach_step.value_or(DefaultApproachStep(hand)), 1e-5,
+                          0.5 * hand.thinnest_shape(), false, true);
+  double lever = 0.0;
+  for (const hand::Dof& dof : hand.fingers()) {
+    double l = 0.0;
+    for (const hand::DofJoint& j : dof.joints) l += std::abs(j.ratio) * hand.joint_reach()[static_cast<std::size_t>(j.joint)];
+    lever = std::max(lever, l);
+  }
+  const double max_close_step = lever > 0.0 ? std::min(0.1, 0.5 * hand.thinnest_shape() / lever) : 0.1;
+  s.close_step = Check("close_step", r.close_step.value_or(g.close_step), 1e-5, max_close_step, false, false);
   s.merge = Check("merge_distance", r.merge_distance.value_or(g.contact_merge_distance), 0.0, 0.05, false, false);
   return s;
 }

@@ -208,6 +208,10 @@ struct EvalResult {
   EvalSteps steps;
 };
 
+/// The approach step when EvalRequest::approach_step is unset: 0.45 x the hand's thinnest
+/// shape, m (below half of it, so no link can jump wholly inside the mesh).
+double DefaultApproachStep(const hand::HandModel& hand);
+
 /// Simulates one grasp. Expected outcomes (missed, start in collision, no force closure)
 /// are in the result. Throws std::invalid_argument for a bad request (non-finite or
 /// non-rigid pose, spread out of range, a setting out of its range) and when `data` was

@@ -15,7 +15,7 @@ SimModel::SimModel(std::shared_ptr<const hand::HandModel> hand, geometry::Triang
   if (mesh_.triangles.empty()) throw geometry::MeshError("object mesh: no triangles");
   const geometry::Topology topology = geometry::AnalyzeTopology(mesh_);
   const geometry::MassProperties mass = geometry::ComputeMassProperties(mesh_, topology);
-  if (mass.model == geometry::MassProperties::Model::kSolid && mass.inverted) {
+  if (mass.inverted) {  // inward-facing winding (closed, or an open shell): normals must point out
     for (geometry::Triangle& t : mesh_.triangles) std::swap(t[1], t[2]);
   }
   p_OCm_ = mass.p_OCm;

@@ -1,5 +1,7 @@
 #include "archive/tree.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "archive/archive.h"
@@ -20,6 +22,8 @@ void ExpectSameTree(const superquadric::DecompositionTree& a, const superquadric
   ASSERT_EQ(a.nodes.size(), b.nodes.size());
   EXPECT_EQ(a.points, b.points);
   EXPECT_EQ(a.leaves, b.leaves);
+  EXPECT_EQ(a.stats.fit_iterations, b.stats.fit_iterations);
+  EXPECT_EQ(a.stats.fit_points, b.stats.fit_points);
   for (std::size_t i = 0; i < a.nodes.size(); ++i) {
     const auto &x = a.nodes[i], &y = b.nodes[i];
     EXPECT_EQ(x.parent, y.parent);
@@ -27,6 +31,7 @@ void ExpectSameTree(const superquadric::DecompositionTree& a, const superquadric
     EXPECT_EQ(x.level, y.level);
     EXPECT_EQ(x.point_indices, y.point_indices);
     EXPECT_EQ(x.fit_error, y.fit_error);
+    EXPECT_EQ(x.fit_status, y.fit_status);
     EXPECT_EQ(x.superquadric.a, y.superquadric.a);
     EXPECT_EQ(x.superquadric.e1, y.superquadric.e1);
     EXPECT_TRUE(x.superquadric.X_OS.isApprox(y.superquadric.X_OS, 1e-14));
@@ -71,6 +76,19 @@ TEST(TreeArchiveTest, MalformedTreesAreRejected) {
   EXPECT_THROW(FromProto(bad), std::invalid_argument);
   bad = proto;
   bad.mutable_nodes(2)->mutable_point_indices()->RemoveLast();  // children no longer partition
+  bad.mutable_nodes(2)->set_point_count(bad.nodes(2).point_indices_size());
+  EXPECT_THROW(FromProto(bad), std::invalid_argument);
+  bad = proto;
+  bad.mutable_nodes(3)->set_fit_status("convergd");
+  DTGRASP_EXPECT_THROWS_MESSAGE(FromProto(bad), std::invalid_argument, "unknown fit_status 'convergd'");
+  bad = proto;
+  bad.mutable_nodes(1)->set_point_count(7);
+  DTGRASP_EXPECT_THROWS_MESSAGE(FromProto(bad), std::invalid_argument, "says 7 points");
+  bad = proto;
+  bad.set_points(5, std::nan(""));
+  DTGRASP_EXPECT_THROWS_MESSAGE(FromProto(bad), std::invalid_argument, "non-finite");
+  bad = proto;
+  bad.mutable_nodes(4)->mutable_point_indices()->Set(0, 1u << 30);  // out of range
   EXPECT_THROW(FromProto(bad), std::invalid_argument);
 }
 

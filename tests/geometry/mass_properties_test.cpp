@@ -65,6 +65,21 @@ TEST(MassPropertiesTest, OpenMeshFallsBackToShell) {
   EXPECT_GT(mp.I_Cm_unit.eigenvalues().real().minCoeff(), 0.0);
 }
 
+TEST(MassPropertiesTest, InwardWoundOpenShellIsReportedInverted) {
+  TriangleMesh box = BoxMesh({-1, -1, -1}, {1, 1, 1});
+  box.triangles.erase(box.triangles.begin() + 2, box.triangles.begin() + 4);  // open top
+  EXPECT_FALSE(ComputeMassProperties(box, AnalyzeTopology(box)).inverted);
+  for (auto& t : box.triangles) std::swap(t[1], t[2]);
+  const MassProperties mp = ComputeMassProperties(box, AnalyzeTopology(box));
+  EXPECT_EQ(mp.model, MassProperties::Model::kShell);
+  EXPECT_TRUE(mp.inverted);
+  // A flat open patch encloses nothing: never "inverted".
+  TriangleMesh patch;
+  patch.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  patch.triangles = {{0, 2, 1}};
+  EXPECT_FALSE(ComputeMassProperties(patch, AnalyzeTopology(patch)).inverted);
+}
+
 TEST(MassPropertiesTest, FlatClosedMeshIsAShell) {
   // Two triangles back to back: closed, zero volume.
   TriangleMesh flat;

@@ -99,6 +99,9 @@ TEST(MeshIoTest, TheSameObjectInFourFormatsLoadsTheSame) {
     EXPECT_NEAR(m.mesh.SurfaceArea(), ref_area, 1e-5 * ref_area) << rel;
     EXPECT_TRUE(m.mesh.Bounds().isApprox(ref.mesh.Bounds(), 1e-5)) << rel;
   }
+  // Wuson is open (412 boundary edges) and wound inside out: it must be reported, so the
+  // simulation flips it and contact normals point out of the object.
+  EXPECT_TRUE(Summarize(ref, "Wuson.off", LengthUnit::kMetre).mass.inverted);
   // The STL stores three vertices per triangle; welding restores the shared ones.
   const LoadedMesh stl = LoadMesh(AssimpModels() / "STL" / "Wuson.stl");
   EXPECT_EQ(stl.report.input_vertices, 3 * stl.report.input_triangles);

@@ -490,6 +490,12 @@ TEST(SimTest, BadRequestsThrow) {
   bad([](EvalRequest& r) { r.max_travel = -1; }, "EvalRequest.max_travel");
   bad([](EvalRequest& r) { r.approach_step = 0.0095; }, "EvalRequest.approach_step");  // half the thinnest: too big
   bad([](EvalRequest& r) { r.close_step = 0.5; }, "EvalRequest.close_step");
+  // Steps that would never end (q + step == q) or take ~1e8 rounds.
+  bad([](EvalRequest& r) { r.close_step = 1e-300; }, "EvalRequest.close_step");
+  bad([](EvalRequest& r) { r.approach_step = 1e-300; }, "EvalRequest.approach_step");
+  // 0.1 rad moves the Barrett's fingertip ~15 mm: more than half its 19 mm thinnest link,
+  // so a link could jump wholly inside the mesh unseen.
+  bad([](EvalRequest& r) { r.close_step = 0.1; }, "EvalRequest.close_step");
   bad([](EvalRequest& r) { r.merge_distance = -0.001; }, "EvalRequest.merge_distance");
   SimModel other(Barrett(), objects::MakeObject("box"));
   DTGRASP_EXPECT_THROWS_MESSAGE(Evaluate(other, data, req), std::invalid_argument, "another SimModel");
