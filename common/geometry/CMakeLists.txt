@@ -5,6 +5,7 @@ add_library(dtgrasp_geometry
   mesh_io.cpp
   sampling.cpp
   summary.cpp
+  orientation.cpp
 )
 add_library(dtgrasp::geometry ALIAS dtgrasp_geometry)
 target_include_directories(dtgrasp_geometry PUBLIC ${PROJECT_SOURCE_DIR}/common)

@@ -41,9 +41,10 @@ namespace dtgrasp::sim {
 /// The hand and one object, immutable; share it between threads.
 class SimModel {
  public:
-  /// `mesh` in O, metres: the object as given (not simplified). Its winding decides the
-  /// outward normals; a mesh whose signed volume is negative (wound inside out) is
-  /// flipped. Computes the centre of mass and max radius for the quality.
+  /// `mesh` in O, metres: the object as given (not simplified). Contact normals are its
+  /// triangles', so the winding is first made consistent and outward per component
+  /// (geometry::OrientOutward: faces flipped in the file, meshes wound inside out, closed
+  /// or open). Computes the centre of mass and max radius for the quality.
   /// Throws geometry::MeshError for an invalid mesh (non-finite vertex, bad index, no
   /// triangle of non-zero area), std::invalid_argument for a null hand.
   SimModel(std::shared_ptr<const hand::HandModel> hand, geometry::TriangleMesh mesh);
@@ -53,7 +54,7 @@ class SimModel {
 
   const hand::HandModel& hand() const { return *hand_; }
   const std::shared_ptr<const hand::HandModel>& hand_ptr() const { return hand_; }
-  /// The object mesh in O (winding flipped if it was inside out).
+  /// The object mesh in O, its winding made consistent and outward.
   const geometry::TriangleMesh& mesh() const { return mesh_; }
   /// Unit outward normal of each triangle, in O.
   const std::vector<Eigen::Vector3d>& triangle_normals() const { return normals_; }

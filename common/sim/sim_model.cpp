@@ -2,6 +2,7 @@
 #include <utility>
 
 #include "geometry/mass_properties.h"
+#include "geometry/orientation.h"
 #include "geometry/topology.h"
 #include "sim/scene.h"
 #include "sim/sim.h"
@@ -13,11 +14,11 @@ SimModel::SimModel(std::shared_ptr<const hand::HandModel> hand, geometry::Triang
   if (!hand_) throw std::invalid_argument("SimModel: no hand model");
   mesh_.Validate("object mesh");
   if (mesh_.triangles.empty()) throw geometry::MeshError("object mesh: no triangles");
+  // Contact normals are the triangles': every component's winding made consistent and
+  // outward (a mesh with some faces flipped, or wound inside out, closed or open).
+  geometry::OrientOutward(mesh_);
   const geometry::Topology topology = geometry::AnalyzeTopology(mesh_);
   const geometry::MassProperties mass = geometry::ComputeMassProperties(mesh_, topology);
-  if (mass.inverted) {  // inward-facing winding (closed, or an open shell): normals must point out
-    for (geometry::Triangle& t : mesh_.triangles) std::swap(t[1], t[2]);
-  }
   p_OCm_ = mass.p_OCm;
   max_radius_ = mass.max_radius;
   watertight_ = topology.Watertight() && topology.ConsistentlyOriented();

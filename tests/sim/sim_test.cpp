@@ -245,6 +245,23 @@ TEST(SimTest, ContactsOnTheSphereLieOnItWithRadialNormals) {
   }
 }
 
+TEST(SimTest, ASphereWithFacesWoundInwardGivesOutwardNormalsAndTheSameGrasp) {
+  // Every third triangle flipped in the file: the model re-orients the winding, so the
+  // grasp is the same and every contact normal still points out of the sphere.
+  const Case c = SphereCase();
+  geometry::TriangleMesh mixed = c.make();
+  for (std::size_t t = 0; t < mixed.triangles.size(); t += 3) std::swap(mixed.triangles[t][1], mixed.triangles[t][2]);
+  SimModel clean_model(Barrett(), c.make()), mixed_model(Barrett(), mixed);
+  SimData clean_data(clean_model), mixed_data(mixed_model);
+  const EvalResult clean = Simulate(c, clean_model, clean_data).result;
+  const EvalResult r = Simulate(c, mixed_model, mixed_data).result;
+  ASSERT_EQ(r.status, EvalStatus::kGrasped);
+  ASSERT_FALSE(r.contacts.empty());
+  for (const Contact& k : r.contacts) EXPECT_GT(k.nhat_OC.dot(k.p_OC.normalized()), std::cos(2 * kDeg));
+  EXPECT_TRUE(r.force_closure);
+  EXPECT_NEAR(r.epsilon, clean.epsilon, 1e-9);
+}
+
 TEST(SimTest, BreakawayProximalStopsDistalClosesOn) {
   const Case c = WideBoxCase();
   SimModel model(Barrett(), c.make());
