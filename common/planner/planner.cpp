@@ -295,10 +295,12 @@ PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTre
     std::vector<Candidate> candidates = NodeCandidates(tree, level.nodes, settings, config.candidates);
     level.generated = candidates.size();
     std::size_t count = candidates.size();
+    bool budget_spent = false;  // the budget ends with this round
     if (config.max_simulations > 0) {
       const std::size_t left = config.max_simulations - stats.simulated;
       if (count >= left) {
-        stats.budget_reached = count > left || r + 1 < rounds.size();
+        stats.budget_reached = count > left;  // candidates of this round are skipped
+        budget_spent = true;
         count = left;
       }
     }
@@ -331,9 +333,13 @@ PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTre
     AddTo(level, stats);
     const bool last = r + 1 == rounds.size();
     stats.levels.push_back(std::move(level));
-    if (stats.budget_reached) break;
-    if (config.mode == Mode::kGreedy && stats.levels.back().stable > 0 && !last) {
+    // Greedy first: a plan that would have stopped here anyway was not cut by the budget.
+    if (!stats.budget_reached && config.mode == Mode::kGreedy && stats.levels.back().stable > 0 && !last) {
       stats.greedy_stopped = true;
+      break;
+    }
+    if (budget_spent) {
+      stats.budget_reached = stats.budget_reached || !last;  // later rounds are skipped
       break;
     }
   }

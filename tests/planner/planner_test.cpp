@@ -173,6 +173,25 @@ TEST(PlannerTest, SimulationBudgetCutsThePlanInOrder) {
   ExpectStatsConsistent(cut, 0.1);
 }
 
+TEST(PlannerTest, ABudgetEndingWhereGreedyStopsAnywayIsNotReportedAsReached) {
+  const Scene& scene = GetScene("mug");
+  PlannerConfig c = TestConfig(Mode::kGreedy);
+  const PlanResult free = Plan(*scene.model, scene.tree, c);
+  ASSERT_TRUE(free.stats.greedy_stopped);
+  ASSERT_EQ(free.stats.levels.size(), 1u);
+  c.max_simulations = free.stats.simulated;  // exactly the first round
+  const PlanResult exact = Plan(*scene.model, scene.tree, c);
+  EXPECT_TRUE(exact.stats.greedy_stopped);
+  EXPECT_FALSE(exact.stats.budget_reached);
+  EXPECT_EQ(exact.stats.simulated, free.stats.simulated);
+  // In full mode the same budget does cut the plan: later levels are skipped.
+  c.mode = Mode::kFull;
+  const PlanResult full_cut = Plan(*scene.model, scene.tree, c);
+  EXPECT_TRUE(full_cut.stats.budget_reached);
+  EXPECT_FALSE(full_cut.stats.greedy_stopped);
+  EXPECT_EQ(full_cut.stats.levels.size(), 1u);
+}
+
 // --- ranking and the reported grasps -----------------------------------------------------
 
 TEST(PlannerTest, ReportedGraspsAreDistinctLeadersAndReevaluateTheSame) {
