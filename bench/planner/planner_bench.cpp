@@ -183,34 +183,6 @@ std::optional<Hit> Raycast(const geometry::TriangleMesh& mesh, const Eigen::Vect
   return best;
 }
 
-// Fraction of first hits of axis-aligned rays from outside (a 1 cm grid on the enlarged
-// AABB's faces) that land on a back face: near 1 for a mesh wound inside out. SimModel
-// only flips closed meshes (solid mass model), so an open, inside-out mesh (the Wuson)
-// would get inward contact normals; the bench flips such a mesh first and says so.
-double BackFaceFraction(const geometry::TriangleMesh& mesh) {
-  const Eigen::AlignedBox3d box = mesh.Bounds();
-  const Eigen::Vector3d lo = box.min().array() - 0.01, hi = box.max().array() + 0.01;
-  std::size_t hits = 0, back = 0;
-  for (int a = 0; a < 3; ++a) {
-    const int u = (a + 1) % 3, v = (a + 2) % 3;
-    for (int side = 0; side < 2; ++side) {
-      const Eigen::Vector3d dir = (side == 0 ? 1.0 : -1.0) * Eigen::Vector3d::Unit(a);
-      for (double x = lo[u] + 0.005; x < hi[u]; x += 0.01)
-        for (double y = lo[v] + 0.005; y < hi[v]; y += 0.01) {
-          Eigen::Vector3d o;
-          o[a] = side == 0 ? lo[a] : hi[a];
-          o[u] = x;
-          o[v] = y;
-          const std::optional<Hit> hit = Raycast(mesh, o, dir);
-          if (!hit) continue;
-          ++hits;
-          back += mesh.AreaNormal(hit->triangle).dot(dir) > 0.0;
-        }
-    }
-  }
-  return hits ? static_cast<double>(back) / static_cast<double>(hits) : 0.0;
-}
-
 // A thumb direction orthogonal to `approach`, from the world axis least aligned with it.
 Eigen::Vector3d BaseThumb(const Eigen::Vector3d& approach) {
   Eigen::Index k = 0;
@@ -481,15 +453,9 @@ int main(int argc, char** argv) {
 
   for (const Object& obj : objects) {
     const auto t_obj = Clock::now();
-    geometry::TriangleMesh mesh = obj.mesh;
-    const double back = BackFaceFraction(mesh);
-    if (back > 0.5) {
-      for (geometry::Triangle& t : mesh.triangles) std::swap(t[1], t[2]);
-      std::printf("%s: %.0f%% of the outside rays' first hits are on back faces: winding flipped (inside out; "
-                  "SimModel flips only closed meshes)\n",
-                  obj.name.c_str(), 100.0 * back);
-    }
-    const sim::SimModel model(hand, std::move(mesh));
+    // SimModel orients the winding outward (the Wuson is wound inside out and open);
+    // every sampler below works on model.mesh().
+    const sim::SimModel model(hand, obj.mesh);
     const auto td = Clock::now();
     const superquadric::DecompositionTree tree = superquadric::DecomposeMesh(model.mesh(), {});
     const double decomp_s = Seconds(td, Clock::now());
