@@ -12,6 +12,7 @@
 #include "archive/cache.h"
 #include "archive/tree.h"
 #include "commands.h"
+#include "shared_options.h"
 #include "geometry/mesh_io.h"
 #include "progress.h"
 #include "superquadric/superquadric.h"
@@ -103,11 +104,7 @@ void RegisterDecompose(CLI::App& app) {
     load.unit = geometry::ParseLengthUnit(opts->units);
     const geometry::LoadedMesh loaded = geometry::LoadMesh(opts->mesh, load);
 
-    std::unique_ptr<archive::Cache> cache;
-    if (!opts->no_cache) {
-      cache = std::make_unique<archive::Cache>(opts->cache_dir.empty() ? archive::DefaultCacheDir()
-                                                                       : std::filesystem::path(opts->cache_dir));
-    }
+    const std::unique_ptr<archive::Cache> cache = OpenCache(opts->cache_dir, opts->no_cache);
     Progress progress("decompose");
     progress.Update(std::to_string(opts->config.sample_points) + " points into " + std::to_string(opts->config.leaves) +
                     " leaves");

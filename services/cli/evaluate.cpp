@@ -11,6 +11,7 @@
 #include "archive/archive.h"
 #include "archive/grasp.h"
 #include "commands.h"
+#include "shared_options.h"
 #include "geometry/mesh_io.h"
 #include "hand/hand_model.h"
 #include "sim/sim.h"
@@ -115,8 +116,7 @@ void RegisterEvaluate(CLI::App& app) {
     geometry::LoadOptions load;
     load.unit = geometry::ParseLengthUnit(opts->units);
     geometry::LoadedMesh loaded = geometry::LoadMesh(opts->mesh, load);
-    auto hand = std::make_shared<const hand::HandModel>(
-        hand::HandModel::Load(opts->hand.empty() ? hand::HandConfigPath("barrett") : std::filesystem::path(opts->hand)));
+    const auto hand = LoadHand(opts->hand);
     const sim::SimModel model(hand, std::move(loaded.mesh));
     sim::SimData data(model);
     sim::EvalRequest request;

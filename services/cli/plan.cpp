@@ -16,6 +16,7 @@
 #include "archive/plan.h"
 #include "archive/tree.h"
 #include "commands.h"
+#include "shared_options.h"
 #include "geometry/mesh_io.h"
 #include "hand/hand_mesh.h"
 #include "hand/hand_model.h"
@@ -140,14 +141,9 @@ void RegisterPlan(CLI::App& app) {
     geometry::LoadOptions load;
     load.unit = geometry::ParseLengthUnit(opts->units);
     geometry::LoadedMesh loaded = geometry::LoadMesh(opts->mesh, load);
-    auto hand = std::make_shared<const hand::HandModel>(
-        hand::HandModel::Load(opts->hand.empty() ? hand::HandConfigPath("barrett") : std::filesystem::path(opts->hand)));
+    const auto hand = LoadHand(opts->hand);
 
-    std::unique_ptr<archive::Cache> cache;
-    if (!opts->no_cache) {
-      cache = std::make_unique<archive::Cache>(opts->cache_dir.empty() ? archive::DefaultCacheDir()
-                                                                       : std::filesystem::path(opts->cache_dir));
-    }
+    const std::unique_ptr<archive::Cache> cache = OpenCache(opts->cache_dir, opts->no_cache);
     Progress progress("plan");
     progress.Update("decomposing");
     const archive::CachedDecomposition decomposition =
