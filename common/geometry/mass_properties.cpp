@@ -1,5 +1,7 @@
 #include "geometry/mass_properties.h"
 
+#include "geometry/orientation.h"
+
 #include <cmath>
 #include <sstream>
 
@@ -87,7 +89,7 @@ MassProperties ComputeMassProperties(const TriangleMesh& mesh, const Topology& t
     // An open but consistently oriented surface that encloses a clearly negative volume
     // about its centroid (a scan with a few holes, wound inside out) faces inward too.
     const double box_volume = mesh.Bounds().volume();
-    out.inverted = topology.ConsistentlyOriented() && signed_volume < -0.05 * box_volume;
+    out.inverted = topology.ConsistentlyOriented() && signed_volume < -kInsideOutVolumeFraction * box_volume;
   }
   for (const auto& v : mesh.vertices) out.max_radius = std::max(out.max_radius, (v - out.p_OCm).norm());
   return out;

@@ -83,7 +83,7 @@ std::size_t OrientOutward(TriangleMesh& mesh) {
                             c = mesh.vertices[tri[2]] - centre;
       volume += a.dot(b.cross(c)) / 6.0;
     }
-    if (volume < -0.05 * box.volume()) {
+    if (volume < -kInsideOutVolumeFraction * box.volume()) {
       for (std::uint32_t t : tris) flip[t] = static_cast<char>(!flip[t]);
     }
   }
