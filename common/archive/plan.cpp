@@ -1,6 +1,5 @@
 #include "archive/plan.h"
 
-#include "archive/cache.h"
 #include "archive/grasp.h"
 #include "archive/tree.h"
 
@@ -25,9 +24,10 @@ void ToProto(const planner::LevelStats& s, LevelStats* out) {
 }  // namespace
 
 GraspPlan ToProto(const sim::SimModel& model, const superquadric::DecompositionTree& tree,
-                  const planner::PlannerConfig& config, const planner::PlanResult& result, const std::string& source) {
+                  const planner::PlannerConfig& config, const planner::PlanResult& result,
+                  const std::string& input_hash, const std::string& source) {
   GraspPlan out;
-  out.set_input_hash(MeshHash(model.mesh()));
+  out.set_input_hash(input_hash);
   out.set_source(source);
   PlanParams* p = out.mutable_params();
   p->set_mode(planner::ModeString(config.mode, config.level));

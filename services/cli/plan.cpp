@@ -148,6 +148,7 @@ void RegisterPlan(CLI::App& app) {
     progress.Update("decomposing");
     const archive::CachedDecomposition decomposition =
         archive::DecomposeCached(loaded.mesh, config.decomposition, cache.get());
+    const std::string input_hash = archive::MeshHash(loaded.mesh);
     const sim::SimModel model(hand, std::move(loaded.mesh));
     const double start = progress.Seconds();
     const planner::PlanResult result =
@@ -167,7 +168,7 @@ void RegisterPlan(CLI::App& app) {
     if (!opts->output.empty()) {
       const std::filesystem::path dir = opts->output;
       std::filesystem::create_directories(dir);
-      const archive::GraspPlan plan = archive::ToProto(model, decomposition.tree, config, result, opts->mesh);
+      const archive::GraspPlan plan = archive::ToProto(model, decomposition.tree, config, result, input_hash, opts->mesh);
       std::ofstream json(dir / "grasps.json");
       json << archive::ToJson(plan);
       if (!json) throw std::runtime_error((dir / "grasps.json").string() + ": cannot write");
