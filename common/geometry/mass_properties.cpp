@@ -69,7 +69,7 @@ MassProperties ComputeMassProperties(const TriangleMesh& mesh, const Topology& t
   const double size = mesh.Bounds().diagonal().norm();
   Moments solid = SolidMoments(mesh, r);
   // A closed mesh whose volume is a vanishing fraction of area x size is flat: a shell.
-  const bool has_volume = std::abs(solid.zeroth) > 1e-9 * out.area * size;
+  const bool has_volume = std::abs(solid.zeroth) > kFlatVolumeFraction * out.area * size;
   if (topology.Watertight() && topology.ConsistentlyOriented() && has_volume) {
     out.model = MassProperties::Model::kSolid;
     if (solid.zeroth < 0.0) {

@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include "fixture/fixture.h"
+#include "geometry/mass_properties.h"
+#include "geometry/topology.h"
 #include "objects/procedural.h"
 
 namespace dtgrasp::sim {
@@ -394,6 +396,43 @@ TEST(SimTest, InsideOutMeshGivesOutwardNormals) {
   ASSERT_FALSE(r.contacts.empty());
   for (const Contact& k : r.contacts) EXPECT_GT(k.nhat_OC.dot(k.p_OC), 0.0);
   EXPECT_TRUE(r.force_closure);
+}
+
+TEST(SimTest, AClosedRodWoundInsideOutAlongTheDiagonalGivesOutwardNormals) {
+  // 1 cm x 1 cm x 20 cm along (1, 1, 1): it fills about 1% of its bounding box, so only
+  // the sign of its (closed) volume says it is inside out. Grasped across its middle.
+  const Eigen::Matrix3d R = Eigen::Quaterniond::FromTwoVectors(kZ, Eigen::Vector3d(1, 1, 1)).toRotationMatrix();
+  geometry::TriangleMesh rod = objects::MakeBox(0.01, 0.01, 0.2, 4);
+  for (auto& v : rod.vertices) v = R * v;
+  for (auto& t : rod.triangles) std::swap(t[1], t[2]);
+  SimModel model(Barrett(), rod);
+  SimData data(model);
+  EvalRequest req;
+  req.X_OH = Eigen::Isometry3d(R) * HandPose(-kX, kZ, Eigen::Vector3d(0.005 + kPalmFace + 0.02, 0, 0));
+  req.spread = 0.0;
+  const EvalResult r = Evaluate(model, data, req);
+  ASSERT_EQ(r.status, EvalStatus::kGrasped);
+  ASSERT_FALSE(r.contacts.empty());
+  const Eigen::Vector3d u = R * kZ;
+  for (const Contact& k : r.contacts) {  // away from the rod's axis
+    const Eigen::Vector3d radial = k.p_OC - k.p_OC.dot(u) * u;
+    EXPECT_GT(k.nhat_OC.dot(radial), 0.0) << k.link_name;
+  }
+}
+
+TEST(SimTest, ACavityKeepsTheCentreOfMassTheFileHas) {
+  // A ball with an off-centre hollow, wound correctly (the hollow's normals point into
+  // it): the model must not turn the hollow outward, or ε's torque origin moves.
+  geometry::TriangleMesh ball = objects::MakeSphere(0.05, 3);
+  geometry::TriangleMesh hollow = objects::MakeSphere(0.03, 3);
+  for (auto& v : hollow.vertices) v.x() += 0.01;
+  for (auto& t : hollow.triangles) std::swap(t[1], t[2]);
+  geometry::Append(ball, hollow);
+  const geometry::MassProperties file = geometry::ComputeMassProperties(ball, geometry::AnalyzeTopology(ball));
+  ASSERT_LT(file.p_OCm.x(), -0.002);
+  SimModel model(Barrett(), ball);
+  EXPECT_EQ(model.p_OCm(), file.p_OCm);
+  EXPECT_EQ(model.max_radius(), file.max_radius);
 }
 
 TEST(SimTest, DeterministicRepeatedAndAcrossThreads) {
