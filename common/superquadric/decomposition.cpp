@@ -43,9 +43,7 @@ struct PartFit {
 };
 
 // Sum of squared radial distances of a part's points to its superquadric, in units of
-// the object's diagonal squared: the merge score of a union and, for two parts, a lower
-// bound on the score of their union (the union's superquadric fits each part no better
-// than the part's own).
+// the object's diagonal squared: the merge score of a union.
 double SquaredError(const PartFit& fit, std::size_t points) {
   return fit.error * fit.error * static_cast<double>(points);
 }
@@ -72,6 +70,7 @@ class Fitter {
     } catch (const std::invalid_argument&) {
       // A flat (coplanar) part cannot be fitted: a thin box over its extent stands in.
       out.superquadric = FlatBox(scratch_);
+      out.status = FitStatus::kFlat;
     }
     const Eigen::Isometry3d X_SO = out.superquadric.X_OS.inverse(Eigen::Isometry);
     const Eigen::Vector3d& a = out.superquadric.a;
@@ -381,7 +380,7 @@ DecompositionTree Decompose(std::span<const Eigen::Vector3d> points_O, const Dec
   const std::size_t k = static_cast<std::size_t>(config.neighbours);
   std::size_t alive = parts.size();
   while (alive > 1) {
-    // Candidate pairs, each with its lower bound: the parts' own squared errors.
+    // Candidate pairs: each part with its k nearest.
     std::set<std::pair<std::size_t, std::size_t>> pairs;
     for (std::size_t p = 0; p < parts.size(); ++p) {
       if (!parts[p].alive) continue;
@@ -393,18 +392,17 @@ DecompositionTree Decompose(std::span<const Eigen::Vector3d> points_O, const Dec
       std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(take), near.end());
       for (std::size_t j = 0; j < take; ++j) pairs.insert({std::min(p, near[j].second), std::max(p, near[j].second)});
     }
-    std::vector<std::pair<double, std::pair<std::size_t, std::size_t>>> bounded;
-    for (const auto& pq : pairs) bounded.push_back({SquaredError(parts[pq.first]) + SquaredError(parts[pq.second]), pq});
-    std::sort(bounded.begin(), bounded.end());
-    // Fit unions in order of their bound until no remaining bound can beat the best.
-    std::pair<std::size_t, std::size_t> best{};
+    // Every candidate pair's union is fitted (once: fits are cached until a part of the
+    // pair is merged away). No pruning by the parts' own errors: "a union fits no worse
+    // than its parts" holds for global optima, not for these short, screened LM fits, so
+    // such a bound could skip the best pair.
+    std::pair<std::size_t, std::size_t> best = *pairs.begin();
     double best_score = std::numeric_limits<double>::infinity();
-    for (const auto& [bound, pq] : bounded) {
-      if (bound >= best_score) break;
+    for (const auto& pq : pairs) {
       auto it = union_fits.find(pq);
       if (it == union_fits.end()) it = union_fits.emplace(pq, fitter.Fit(Union(parts[pq.first].idx, parts[pq.second].idx))).first;
       const double score = SquaredError(it->second, parts[pq.first].idx.size() + parts[pq.second].idx.size());
-      if (score < best_score || (score == best_score && pq < best)) {
+      if (score < best_score) {  // pairs ascend, so a tie keeps the smaller pair
         best_score = score;
         best = pq;
       }
