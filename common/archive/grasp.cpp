@@ -30,6 +30,7 @@ GraspResult ToProto(const sim::SimModel& model, const sim::EvalRequest& request,
   out.set_volume(result.volume.value_or(0.0));
   out.set_force_closure(result.force_closure);
   out.set_quality_status(result.quality_computed ? std::string(quality::ToString(result.quality_status)) : "not_computed");
+  out.set_quality_fell_back(result.quality_fell_back);
   out.set_mu(request.mu);
   out.set_approach_steps(static_cast<std::uint32_t>(result.steps.approach));
   out.set_close_steps(static_cast<std::uint32_t>(result.steps.close));

@@ -19,6 +19,9 @@ void ToProto(const planner::LevelStats& s, LevelStats* out) {
   out->set_stable(static_cast<std::uint32_t>(s.stable));
   out->set_best_epsilon(s.best_epsilon);
   out->set_seconds(s.seconds);
+  out->set_quality_failed(static_cast<std::uint32_t>(s.quality_failed));
+  out->set_quality_fallbacks(static_cast<std::uint32_t>(s.quality_fallbacks));
+  out->set_flat_nodes(static_cast<std::uint32_t>(s.flat_nodes));
 }
 
 }  // namespace
@@ -84,6 +87,9 @@ GraspPlan ToProto(const sim::SimModel& model, const superquadric::DecompositionT
   ps->set_threads(static_cast<std::uint32_t>(s.threads));
   ps->set_seconds(s.seconds);
   ps->set_budget_reached(s.budget_reached);
+  ps->set_quality_failed(static_cast<std::uint32_t>(s.quality_failed));
+  ps->set_quality_fallbacks(static_cast<std::uint32_t>(s.quality_fallbacks));
+  ps->set_flat_nodes(static_cast<std::uint32_t>(s.flat_nodes));
   return out;
 }
 

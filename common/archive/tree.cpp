@@ -26,6 +26,15 @@ superquadric::Superquadric FromProto(const Superquadric& sq) {
 
 namespace {
 
+const char* FitStatusName(superquadric::FitStatus status) {
+  switch (status) {
+    case superquadric::FitStatus::kConverged: return "converged";
+    case superquadric::FitStatus::kIterationLimit: return "iteration_limit";
+    case superquadric::FitStatus::kFlat: return "flat";
+  }
+  return "unknown";
+}
+
 void ToProto(const superquadric::FitConfig& c, FitParams* p) {
   p->set_max_iterations(static_cast<std::uint32_t>(c.max_iterations));
   p->set_function_tolerance(c.function_tolerance);
@@ -106,7 +115,7 @@ DecompositionTree ToProto(const superquadric::DecompositionTree& tree, const std
     ToProto(n.superquadric, node->mutable_superquadric());
     node->set_fit_error(n.fit_error);
     node->set_rms_distance(n.rms_distance);
-    node->set_fit_status(n.fit_status == superquadric::FitStatus::kConverged ? "converged" : "iteration_limit");
+    node->set_fit_status(FitStatusName(n.fit_status));
     node->set_point_count(static_cast<std::uint32_t>(n.point_indices.size()));
     node->mutable_point_indices()->Add(n.point_indices.begin(), n.point_indices.end());
   }
@@ -151,6 +160,8 @@ superquadric::DecompositionTree FromProto(const DecompositionTree& in) {
       node.fit_status = superquadric::FitStatus::kConverged;
     } else if (n.fit_status() == "iteration_limit") {
       node.fit_status = superquadric::FitStatus::kIterationLimit;
+    } else if (n.fit_status() == "flat") {
+      node.fit_status = superquadric::FitStatus::kFlat;
     } else {
       throw std::invalid_argument("tree: node " + std::to_string(n.id()) + " has an unknown fit_status '" +
                                   n.fit_status() + "'");

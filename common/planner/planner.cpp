@@ -143,7 +143,23 @@ std::vector<Round> Rounds(const superquadric::DecompositionTree& tree, const Pla
   return rounds;
 }
 
-void Count(const Evaluation& e, double threshold, LevelStats& s) {
+void AddTo(const LevelStats& s, PlanStats& total) {
+  total.generated += s.generated;
+  total.simulated += s.simulated;
+  total.start_in_collision += s.start_in_collision;
+  total.missed += s.missed;
+  total.not_force_closure += s.not_force_closure;
+  total.quality_failed += s.quality_failed;
+  total.force_closure += s.force_closure;
+  total.stable += s.stable;
+  total.quality_fallbacks += s.quality_fallbacks;
+  total.flat_nodes += s.flat_nodes;
+  total.best_epsilon = std::max(total.best_epsilon, s.best_epsilon);
+}
+
+}  // namespace
+
+void Tally(const Evaluation& e, double threshold, LevelStats& s) {
   ++s.simulated;
   switch (e.result.status) {
     case sim::EvalStatus::kStartInCollision:
@@ -155,6 +171,11 @@ void Count(const Evaluation& e, double threshold, LevelStats& s) {
     case sim::EvalStatus::kGrasped:
       break;
   }
+  if (e.result.quality_fell_back) ++s.quality_fallbacks;
+  if (e.result.quality_status == quality::QualityStatus::kPrecisionError) {
+    ++s.quality_failed;
+    return;
+  }
   if (!e.force_closure()) {
     ++s.not_force_closure;
     return;
@@ -163,19 +184,6 @@ void Count(const Evaluation& e, double threshold, LevelStats& s) {
   if (e.epsilon() >= threshold) ++s.stable;
   s.best_epsilon = std::max(s.best_epsilon, e.epsilon());
 }
-
-void AddTo(const LevelStats& s, PlanStats& total) {
-  total.generated += s.generated;
-  total.simulated += s.simulated;
-  total.start_in_collision += s.start_in_collision;
-  total.missed += s.missed;
-  total.not_force_closure += s.not_force_closure;
-  total.force_closure += s.force_closure;
-  total.stable += s.stable;
-  total.best_epsilon = std::max(total.best_epsilon, s.best_epsilon);
-}
-
-}  // namespace
 
 void PlannerConfig::Validate() const {
   decomposition.Validate();
@@ -292,6 +300,9 @@ PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTre
     level.level = rounds[r].level;
     level.nodes = rounds[r].nodes;
     std::sort(level.nodes.begin(), level.nodes.end());
+    for (int node : level.nodes) {
+      if (tree.nodes[static_cast<std::size_t>(node)].fit_status == superquadric::FitStatus::kFlat) ++level.flat_nodes;
+    }
     std::vector<Candidate> candidates = NodeCandidates(tree, level.nodes, settings, config.candidates);
     level.generated = candidates.size();
     std::size_t count = candidates.size();
@@ -327,7 +338,7 @@ PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTre
     out.evaluations.reserve(out.evaluations.size() + count);
     for (std::size_t i = 0; i < count; ++i) {
       out.evaluations.push_back(Evaluation{std::move(candidates[i]), std::move(results[i])});
-      Count(out.evaluations.back(), config.threshold, level);
+      Tally(out.evaluations.back(), config.threshold, level);
     }
     level.seconds = Seconds(t_round, Clock::now());
     AddTo(level, stats);

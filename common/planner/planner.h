@@ -114,8 +114,16 @@ struct LevelStats {
   std::size_t start_in_collision = 0;
   std::size_t missed = 0;
   std::size_t not_force_closure = 0;  ///< grasped, ε = 0
+  /// Grasped, but ε could not be computed (qhull precision error even with joggled
+  /// input): not counted as not_force_closure, and never ranked.
+  std::size_t quality_failed = 0;
   std::size_t force_closure = 0;      ///< grasped, ε > 0
   std::size_t stable = 0;             ///< ε >= threshold
+  /// Of the grasped, those whose fast ε fell back to qhull (also counted in their outcome).
+  std::size_t quality_fallbacks = 0;
+  /// Of `nodes`, those whose superquadric is a thin box standing in for a flat part
+  /// (superquadric::FitStatus::kFlat).
+  std::size_t flat_nodes = 0;
   double best_epsilon = 0.0;
   double seconds = 0.0;  ///< wall time of the round (not deterministic)
 };
@@ -127,8 +135,11 @@ struct PlanStats {
   std::size_t start_in_collision = 0;
   std::size_t missed = 0;
   std::size_t not_force_closure = 0;
+  std::size_t quality_failed = 0;
   std::size_t force_closure = 0;
   std::size_t stable = 0;
+  std::size_t quality_fallbacks = 0;
+  std::size_t flat_nodes = 0;
   std::size_t distinct = 0;         ///< distinct force-closure grasps (all clusters)
   std::size_t distinct_stable = 0;  ///< of them with ε >= threshold
   double best_epsilon = 0.0;
@@ -173,6 +184,11 @@ sim::EvalRequest MakeRequest(const Candidate& candidate, const PlannerConfig& co
 std::vector<Candidate> NodeCandidates(const superquadric::DecompositionTree& tree,
                                       const std::vector<int>& nodes, const hand::GraspSettings& settings,
                                       const CandidateConfig& config);
+
+/// Adds one simulated candidate to a round's counters, as LevelStats defines them
+/// (simulated, then exactly one of start_in_collision, missed, quality_failed,
+/// not_force_closure, force_closure; stable, quality_fallbacks and best_epsilon on top).
+void Tally(const Evaluation& evaluation, double threshold, LevelStats& stats);
 
 /// Indices of the force-closure evaluations by ε descending, ties by candidate id.
 std::vector<std::size_t> Rank(const std::vector<Evaluation>& evaluations);

@@ -224,6 +224,7 @@ class Simulation {
       r.volume = qr.volume;
       r.force_closure = qr.force_closure;
       r.quality_status = qr.status;
+      r.quality_fell_back = qr.diagnostics.fell_back_to_qhull;
     }
     timing_.quality = Seconds(t3, Clock::now());
     return r;

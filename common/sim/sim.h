@@ -206,6 +206,8 @@ struct EvalResult {
   std::optional<double> volume;
   bool force_closure = false;
   quality::QualityStatus quality_status = quality::QualityStatus::kTooFewWrenches;
+  /// The fast ε hit a numerical inconsistency and qhull gave the answer instead.
+  bool quality_fell_back = false;
   EvalSteps steps;
 };
 

@@ -68,6 +68,7 @@ std::string_view ToString(FitStatus status) {
   switch (status) {
     case FitStatus::kConverged: return "converged";
     case FitStatus::kIterationLimit: return "iteration limit";
+    case FitStatus::kFlat: return "flat";
   }
   return "unknown";
 }

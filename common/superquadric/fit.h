@@ -54,6 +54,9 @@ struct FitConfig {
 enum class FitStatus {
   kConverged,       ///< a tolerance was met (or no step could lower the cost any more)
   kIterationLimit,  ///< max_iterations trial steps were used up
+  /// No fit at all: the points are coplanar, so the decomposition put a thin box over
+  /// their extent in its place (never returned by FitSuperquadric, which throws).
+  kFlat,
 };
 
 std::string_view ToString(FitStatus status);

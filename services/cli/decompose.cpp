@@ -49,7 +49,7 @@ void PrintTree(const superquadric::DecompositionTree& tree, std::ostream& out) {
       out << std::setw(5) << level << std::setw(6) << id << std::setw(8) << n.parent << std::setw(8)
           << n.point_indices.size() << "  " << std::left << std::setw(28) << sizes.str() << std::right << std::fixed
           << std::setprecision(3) << std::setw(6) << sq.e1 << " " << std::setw(6) << sq.e2 << " " << std::setw(8)
-          << std::setprecision(4) << n.fit_error << (n.fit_status == superquadric::FitStatus::kConverged ? "" : "  (iteration limit)")
+          << std::setprecision(4) << n.fit_error << (n.fit_status == superquadric::FitStatus::kConverged ? "" : "  (" + std::string(superquadric::ToString(n.fit_status)) + ")")
           << "\n";
       out.unsetf(std::ios::floatfield);
     }

@@ -53,6 +53,18 @@ void PrintGrasps(const planner::PlanResult& result, std::ostream& out) {
       << (s.threads == 1 ? " thread" : " threads") << "): " << s.force_closure << " force closure, " << s.stable
       << " stable, " << s.not_force_closure << " not force closure, " << s.missed << " missed, "
       << s.start_in_collision << " start in collision" << (s.greedy_stopped ? "; greedy stopped" : "") << "\n";
+  // Numerical trouble is never folded into the outcomes above without a word.
+  if (s.quality_failed > 0) {
+    out << "warning: " << s.quality_failed << " grasped candidates have no ε (qhull precision error even with "
+        << "joggled input); they are not ranked\n";
+  }
+  if (s.quality_fallbacks > 0) {
+    out << "note: the fast ε fell back to qhull on " << s.quality_fallbacks << " candidates\n";
+  }
+  if (s.flat_nodes > 0) {
+    out << "note: " << s.flat_nodes << " planned nodes are flat parts (coplanar points), a thin box standing in "
+        << "for their superquadric\n";
+  }
   for (const auto& l : s.levels) {
     out << "  level " << l.level << ": nodes";
     for (int n : l.nodes) out << " " << n;

@@ -70,7 +70,7 @@ void ExpectStatsConsistent(const PlanResult& r, double threshold) {
   for (const LevelStats& l : s.levels) {
     generated += l.generated;
     simulated += l.simulated;
-    EXPECT_EQ(l.simulated, l.start_in_collision + l.missed + l.not_force_closure + l.force_closure);
+    EXPECT_EQ(l.simulated, l.start_in_collision + l.missed + l.quality_failed + l.not_force_closure + l.force_closure);
     EXPECT_LE(l.stable, l.force_closure);
   }
   EXPECT_EQ(s.generated, generated);
@@ -374,6 +374,58 @@ TEST(PlannerTest, BadConfigIsAClearError) {
   c = TestConfig();
   c.decomposition.leaves = 4;
   DTGRASP_EXPECT_THROWS_MESSAGE(Plan(*scene.model, scene.tree, c), std::invalid_argument, "6 leaves");
+}
+
+TEST(PlannerTest, TallyKeepsNumericalTroubleApartFromTheOutcomes) {
+  auto grasped = [](quality::QualityStatus q, double epsilon, bool fell_back) {
+    Evaluation e;
+    e.result.status = sim::EvalStatus::kGrasped;
+    e.result.quality_computed = true;
+    e.result.quality_status = q;
+    e.result.force_closure = q == quality::QualityStatus::kForceClosure;
+    e.result.epsilon = epsilon;
+    e.result.quality_fell_back = fell_back;
+    return e;
+  };
+  LevelStats s;
+  Tally(grasped(quality::QualityStatus::kPrecisionError, 0.0, true), 0.1, s);
+  Tally(grasped(quality::QualityStatus::kNotForceClosure, 0.0, false), 0.1, s);
+  Tally(grasped(quality::QualityStatus::kForceClosure, 0.25, true), 0.1, s);
+  Tally(grasped(quality::QualityStatus::kForceClosure, 0.05, false), 0.1, s);
+  Evaluation missed;
+  missed.result.status = sim::EvalStatus::kMissed;
+  Tally(missed, 0.1, s);
+  EXPECT_EQ(s.simulated, 5u);
+  EXPECT_EQ(s.quality_failed, 1u);  // a precision error is not "not force closure"
+  EXPECT_EQ(s.not_force_closure, 1u);
+  EXPECT_EQ(s.force_closure, 2u);
+  EXPECT_EQ(s.stable, 1u);
+  EXPECT_EQ(s.missed, 1u);
+  EXPECT_EQ(s.quality_fallbacks, 2u);  // on top of the outcome they had
+  EXPECT_EQ(s.best_epsilon, 0.25);
+}
+
+TEST(PlannerTest, FlatNodesAreCountedPerLevel) {
+  // An open book of two sheets without thickness, 10 x 5 cm each: the root spans both,
+  // the leaves each lie in one sheet, so a thin box stands in for their superquadrics
+  // (the decomposition test checks which nodes are flat), and the plan says so.
+  geometry::TriangleMesh book;
+  book.vertices = {{0.004, 0, 0}, {0.104, 0, 0}, {0.004, 0.05, 0}, {0.104, 0.05, 0},
+                   {0, 0, 0.004}, {0, 0, 0.104}, {0, 0.05, 0.004}, {0, 0.05, 0.104}};
+  book.triangles = {{0, 1, 2}, {1, 3, 2}, {4, 6, 5}, {5, 6, 7}};
+  PlannerConfig config = TestConfig(Mode::kLevel, 6);
+  const superquadric::DecompositionTree tree = superquadric::DecomposeMesh(book, config.decomposition);
+  ASSERT_NE(tree.root().fit_status, superquadric::FitStatus::kFlat);
+  std::size_t flat_leaves = 0;
+  for (int node : tree.PartsAtLevel(6)) flat_leaves += tree.nodes[static_cast<std::size_t>(node)].fit_status == superquadric::FitStatus::kFlat;
+  ASSERT_GT(flat_leaves, 0u);
+  const sim::SimModel model(Barrett(), book);
+  const PlanResult r = Plan(model, tree, config);
+  ASSERT_EQ(r.stats.levels.size(), 1u);
+  EXPECT_EQ(r.stats.levels[0].flat_nodes, flat_leaves);
+  EXPECT_EQ(r.stats.flat_nodes, flat_leaves);
+  config.level = 1;
+  EXPECT_EQ(Plan(model, tree, config).stats.flat_nodes, 0u);
 }
 
 TEST(PlannerTest, ModeStrings) {

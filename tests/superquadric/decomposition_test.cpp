@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "fixture/fixture.h"
@@ -276,7 +277,23 @@ TEST(DecompositionTest, HandlesExactlyFlatParts) {
   for (int n : {2, 6}) {
     DecompositionConfig config;
     config.leaves = n;
-    ExpectTreeInvariants(Decompose(points, config), n, "open book");
+    const DecompositionTree tree = Decompose(points, config);
+    ExpectTreeInvariants(tree, n, "open book");
+    // A node is reported flat exactly when its points lie in a plane (smallest principal
+    // extent zero), never as "converged".
+    int flat = 0;
+    for (const DecompositionNode& node : tree.nodes) {
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (std::uint32_t i : node.point_indices) mean += tree.points[i];
+      mean /= static_cast<double>(node.point_indices.size());
+      Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+      for (std::uint32_t i : node.point_indices) scatter += (tree.points[i] - mean) * (tree.points[i] - mean).transpose();
+      const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvalues()(0);
+      const bool coplanar = smallest < 1e-20 * static_cast<double>(node.point_indices.size());
+      EXPECT_EQ(node.fit_status == FitStatus::kFlat, coplanar) << "n " << n << " node " << node.id;
+      flat += coplanar;
+    }
+    if (n == 6) EXPECT_GE(flat, 2);  // the leaves lie in one sheet or the other
   }
 }
 
