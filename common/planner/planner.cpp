@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "math/ranges.h"
 #include "quality/quality.h"
 
 namespace dtgrasp::planner {
@@ -183,14 +184,14 @@ void PlannerConfig::Validate() const {
     ThrowConfig("level", level,
                 "[1, leaves = " + std::to_string(decomposition.leaves) + "] for mode level=K");
   }
-  if (!(threshold >= 0.0 && threshold < std::numeric_limits<double>::infinity())) {
-    ThrowConfig("threshold", threshold, "[0, inf)");
+  if (!math::kQualityThresholdRange.Contains(threshold)) {
+    ThrowConfig("threshold", threshold, math::kQualityThresholdRange.ToString());
   }
   candidates.Validate();
   distinct.Validate();
-  if (top < 0) ThrowConfig("top", top, "[0, inf)");
-  if (!(simulation.mu >= 0.0 && simulation.mu <= 10.0))
-    ThrowConfig("simulation.mu", simulation.mu, "[0, 10]");
+  if (!math::kTopRange.Contains(top)) ThrowConfig("top", top, math::kTopRange.ToString());
+  if (!math::kFrictionMuRange.Contains(simulation.mu))
+    ThrowConfig("simulation.mu", simulation.mu, math::kFrictionMuRange.ToString());
   if (threads < 0) ThrowConfig("threads", threads, "[0, inf) (0 = all hardware threads)");
 }
 

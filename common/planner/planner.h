@@ -47,11 +47,12 @@ struct PlannerConfig {
   Mode mode = Mode::kGreedy;
   /// k for Mode::kLevel, in [1, decomposition.leaves]; ignored otherwise.
   int level = 0;
-  /// ε a grasp needs to count as stable, and the greedy stop, >= 0 (paper: 0.1).
+  /// ε a grasp needs to count as stable, and the greedy stop (paper: 0.1); range
+  /// math::kQualityThresholdRange ([0, inf), math/ranges.h).
   double threshold = 0.1;
   CandidateConfig candidates;
   DistinctConfig distinct;
-  /// Distinct grasps reported (PlanResult::grasps), >= 0.
+  /// Distinct grasps reported (PlanResult::grasps); range math::kTopRange ([0, inf)).
   int top = 10;
   /// The simulation request every candidate uses: its X_OH and spread are set from the
   /// candidate; everything else (friction mu, quality method, contact threshold, travel,

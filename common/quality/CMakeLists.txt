@@ -10,4 +10,4 @@ add_library(dtgrasp::quality ALIAS dtgrasp_quality)
 target_include_directories(dtgrasp_quality PUBLIC ${PROJECT_SOURCE_DIR}/common)
 target_link_libraries(dtgrasp_quality
   PUBLIC Eigen3::Eigen
-  PRIVATE Qhull::qhull_r)
+  PRIVATE dtgrasp::math Qhull::qhull_r)

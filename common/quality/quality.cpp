@@ -10,6 +10,7 @@
 
 #include <Eigen/Geometry>
 
+#include "math/ranges.h"
 #include "quality/internal.h"
 
 namespace dtgrasp::quality {
@@ -33,9 +34,9 @@ void Validate(const QualityRequest& request) {
   if (!std::isfinite(request.mu) || request.mu < 0.0) {
     throw std::invalid_argument("quality: mu must be finite and >= 0, got " + Str(request.mu));
   }
-  if (request.mu > 0.0 && (request.cone_edges < 3 || request.cone_edges > 1000)) {
-    throw std::invalid_argument("quality: cone_edges must be in [3, 1000], got " +
-                                std::to_string(request.cone_edges));
+  if (request.mu > 0.0 && !math::kFrictionConeEdgesRange.Contains(request.cone_edges)) {
+    throw std::invalid_argument("quality: cone_edges must be in " + math::kFrictionConeEdgesRange.ToString() +
+                                ", got " + std::to_string(request.cone_edges));
   }
   if (!std::isfinite(request.max_radius) || request.max_radius <= 0.0) {
     throw std::invalid_argument(

@@ -43,7 +43,8 @@ struct QualityRequest {
   /// Coulomb friction coefficient, ≥ 0 and finite. 1.0 = rubber on plastic (GraspIt!).
   /// μ = 0 gives frictionless contacts: one wrench (the normal) per contact.
   double mu = 1.0;
-  /// Edges of each linearised friction cone (GraspIt!: 8), in [3, 1000]; ignored if μ = 0.
+  /// Edges of each linearised friction cone (GraspIt!: 8); ignored if μ = 0. Range
+  /// math::kFrictionConeEdgesRange ([3, 1000], math/ranges.h).
   int cone_edges = 8;
   /// Centre of mass of the object, in O: torques are taken about it.
   Eigen::Vector3d p_OCm = Eigen::Vector3d::Zero();

@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "math/ranges.h"
 #include "sim/scene.h"
 #include "sim/sim.h"
 
@@ -83,7 +84,8 @@ Settings Resolve(const hand::HandModel& hand, const EvalRequest& r) {
   Settings s;
   s.spread = r.spread ? Check("spread", *r.spread, hand.spread().lower, hand.spread().upper, false, false)
                       : g.spread_preset;
-  s.mu = Check("mu", r.mu, 0.0, 10.0, false, false);
+  s.mu = Check("mu", r.mu, math::kFrictionMuRange.min, math::kFrictionMuRange.max, math::kFrictionMuRange.min_open,
+               math::kFrictionMuRange.max_open);
   s.threshold = Check("contact_threshold", r.contact_threshold.value_or(g.contact_threshold), 0.0, 0.005, true, false);
   s.tolerance = 0.5 * s.threshold;
   s.max_travel = Check("max_travel", r.max_travel.value_or(g.max_travel), 0.0, 10.0, true, false);

@@ -125,7 +125,8 @@ struct EvalRequest {
   /// Spread DOF, rad, within the hand's spread range; unset: the config's preset
   /// (Barrett: 60 deg).
   std::optional<double> spread;
-  /// Coulomb friction coefficient for ε, [0, 10]. 1.0: rubber on plastic (GraspIt!).
+  /// Coulomb friction coefficient for ε, math::kFrictionMuRange ([0, 10], math/ranges.h).
+  /// 1.0: rubber on plastic (GraspIt!).
   double mu = 1.0;
   /// m, (0, 0.005]: a link this close to the object is in contact; contact is bisected to
   /// half of it. Unset: config (0.2 mm, GraspIt!'s).

@@ -15,6 +15,7 @@
 #include <nanoflann.hpp>
 
 #include "geometry/sampling.h"
+#include "math/ranges.h"
 #include "superquadric/radial_distance.h"
 
 namespace dtgrasp::superquadric {
@@ -223,7 +224,7 @@ Indices Union(const Indices& a, const Indices& b) {
 }  // namespace
 
 void DecompositionConfig::Validate() const {
-  if (!(leaves >= 1 && leaves <= 64)) ThrowConfig("leaves", leaves, "[1, 64]");
+  if (!math::kLeavesRange.Contains(leaves)) ThrowConfig("leaves", leaves, math::kLeavesRange.ToString());
   if (!(neighbours >= 1 && neighbours <= 64)) ThrowConfig("neighbours", neighbours, "[1, 64]");
   if (!(split_threshold > 0.0 && split_threshold < 1.0)) ThrowConfig("split_threshold", split_threshold, "(0, 1)");
   if (min_part_points < 11) ThrowConfig("min_part_points", static_cast<double>(min_part_points), ">= 11");

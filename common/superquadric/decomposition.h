@@ -36,7 +36,8 @@ namespace dtgrasp::superquadric {
 /// and the Barrett hand (n = 6). Lengths are relative to the object's size, so the same
 /// config serves any scale.
 struct DecompositionConfig {
-  /// n: leaves of the tree (the tree has 2n - 1 nodes); range [1, 64].
+  /// n: leaves of the tree (the tree has 2n - 1 nodes); range math::kLeavesRange ([1, 64],
+  /// math/ranges.h).
   int leaves = 6;
   /// k: each part considers its k nearest parts (by point-set distance) as merge
   /// neighbours; range [1, 64].

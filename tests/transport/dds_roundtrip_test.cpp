@@ -301,7 +301,7 @@ TEST_F(DdsRoundTripTest, JobStatusReachesALateJoiningReader) {
   const dtgrasp_msg_JobStatus a_latest = MakeStatus(a, dtgrasp_msg_JOB_SIMULATING, "level 2 of 6");
   writer.Write(a_latest);
   const dtgrasp_msg_JobStatus b_latest =
-      MakeStatus(b, dtgrasp_msg_JOB_FAILED, "params.leaves = 0, must be in [1, 32]");
+      MakeStatus(b, dtgrasp_msg_JOB_FAILED, "params.leaves = 0, must be in [1, 64]");
   writer.Write(b_latest);
 
   Reader<dtgrasp_msg_JobStatus> reader(*participant_, topic, qos::Status());

@@ -1,0 +1,59 @@
+#pragma once
+// The ranges of the planning parameters that are part of dtgrasp's interface: the fields
+// of the IDL's PlanParams (idl/dtgrasp.idl) and their counterparts in the libraries'
+// configs. Each range is defined here once: the Validate() functions check it and print
+// it in their errors, the IDL comments state it, and tests/docs/ranges_test.cpp checks
+// that the IDL states exactly these.
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+
+namespace dtgrasp::math {
+
+/// An interval of allowed values; `max` may be +inf (then max_open, "[0, inf)").
+struct Range {
+  double min = 0.0;
+  double max = 0.0;
+  bool min_open = false;  ///< "(min, ..." : min itself is excluded
+  bool max_open = false;  ///< "..., max)" : max itself is excluded
+
+  /// Whether v is in the range; false for NaN.
+  constexpr bool Contains(double v) const {
+    return (min_open ? v > min : v >= min) && (max_open ? v < max : v <= max);
+  }
+  /// The interval as the docs and errors write it: "[1, 64]", "[0, inf)", "(0, 10]".
+  std::string ToString() const {
+    std::ostringstream s;
+    s << (min_open ? "(" : "[") << min << ", ";
+    if (std::isinf(max)) {
+      s << "inf";
+    } else {
+      s << max;
+    }
+    s << (max_open ? ")" : "]");
+    return s.str();
+  }
+};
+
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// n, leaves of the decomposition tree (superquadric::DecompositionConfig::leaves; IDL
+/// PlanParams.leaves). The tree has 2n - 1 nodes.
+inline constexpr Range kLeavesRange{1, 64};
+/// ε at or above which a grasp is stable and greedy planning stops
+/// (planner::PlannerConfig::threshold; IDL PlanParams.quality_threshold). ε is not
+/// bounded by 1 (it grows with μ), so neither is the threshold.
+inline constexpr Range kQualityThresholdRange{0, kInf, false, true};
+/// Distinct grasps reported (planner::PlannerConfig::top; IDL PlanParams.top_k); 0 reports
+/// none (statistics only).
+inline constexpr Range kTopRange{0, kInf, false, true};
+/// Coulomb friction coefficient of the simulation's quality (sim::EvalRequest::mu,
+/// planner::PlannerConfig::simulation.mu; IDL PlanParams.friction_mu); 0 = frictionless.
+inline constexpr Range kFrictionMuRange{0, 10};
+/// Edges of each linearised friction cone (quality::QualityRequest::cone_edges; IDL
+/// PlanParams.friction_cone_edges).
+inline constexpr Range kFrictionConeEdgesRange{3, 1000};
+
+}  // namespace dtgrasp::math
