@@ -6,7 +6,7 @@
   interface is lo, multicast is off everywhere, discovery is unicast to 127.0.0.1.
   (Receive sockets still bind 0.0.0.0, as Cyclone always does; run inside a private
   network namespace - with-loopback-dds does, as root - to rule out even that.)
-  Facts behind each setting: /work/shared/DDS_NOTES.md.
+  The reason for each setting: docs/dds.md.
 -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain Id="any">

@@ -2,8 +2,8 @@
 // A robot hand as data: kinematic tree, collision shapes, and how it grasps (which joints
 // close together at which ratios, which break away, the spread preset). Loaded once into
 // an immutable HandModel from a URDF plus a grasp config (YAML); each evaluation keeps
-// its own HandState (STYLE.md 6). Frames: H is the palm link's frame, L a link's frame,
-// J a joint's frame (common/math/NOTATION.md). Units SI.
+// its own HandState (docs/conventions.md §6). Frames: H is the palm link's frame, L a
+// link's frame, J a joint's frame (common/math/NOTATION.md). Units SI.
 
 #include <cstddef>
 #include <filesystem>
@@ -87,8 +87,8 @@ struct GraspSettings {
   double contact_merge_distance = 0.003;  ///< m, [0, 0.05]
 };
 
-/// Per-evaluation state of a hand (STYLE.md 6): joint values and which joints have
-/// stopped (broken away). Made by HandModel::MakeState, changed through the model.
+/// Per-evaluation state of a hand (docs/conventions.md §6): joint values and which joints
+/// have stopped (broken away). Made by HandModel::MakeState, changed through the model.
 struct HandState {
   std::vector<double> joint_values;  ///< per joint, rad (0 for fixed joints)
   std::vector<double> finger_values; ///< per closing DOF, rad

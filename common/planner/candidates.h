@@ -1,5 +1,5 @@
 #pragma once
-// Candidate grasps on one superquadric (paper §III, DESIGN.md §1.5): approach points about
+// Candidate grasps on one superquadric (paper §III, docs/method.md §5): approach points about
 // 25.4 mm apart on its surface; at each point the hand starts `standoff` off the surface
 // and approaches palm first along the inward normal; three thumb orientations per point,
 // thumb = normalise(approach × principal axis k) for the superquadric's axes k = x_S,

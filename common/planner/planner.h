@@ -1,5 +1,5 @@
 #pragma once
-// The decomposition-tree grasp planner (paper §III.B, DESIGN.md §1.4–1.9): candidates on
+// The decomposition-tree grasp planner (paper §III.B, docs/method.md §5–9): candidates on
 // the superquadrics of the tree, level by level (1 = the root, n = the leaves), simulated
 // on the original mesh, ranked by ε, clustered into distinct grasps.
 //
@@ -39,7 +39,7 @@ enum class Mode {
   kLevel,   ///< the decomposition at one level k (k nodes)
 };
 
-/// Configuration of one planning job. Plain data with defaults (STYLE.md 8).
+/// Configuration of one planning job. Plain data with defaults (docs/conventions.md §8).
 struct PlannerConfig {
   /// The decomposition the tree must come from (the lead's cache key); Plan checks that
   /// the tree has `decomposition.leaves` leaves. leaves = n = 6 for the Barrett hand.

@@ -1,5 +1,5 @@
 #pragma once
-// Ranking and distinct grasps (DESIGN.md §1.8). Many candidates end in visually
+// Ranking and distinct grasps (docs/method.md §8). Many candidates end in visually
 // indistinguishable grasps (neighbouring approach points, a node and its nearly equal
 // parent); two simulated grasps are "the same" when their final hand poses are close in
 // position and orientation and their finger configurations are close. Distinct grasps are

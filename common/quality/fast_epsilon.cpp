@@ -1,5 +1,5 @@
 // Exact ε without the full hull: grow an inner polytope K ⊆ P = conv(W) toward the
-// origin (Zheng 2013; the EPA idea), see ../shared/FAST_EPSILON.md §2.1.
+// origin (Zheng 2013; the EPA idea), described in docs/fast-epsilon.md §2.
 //
 // K starts as a 6-simplex of input points. Each round takes K's facet F* whose plane is
 // closest to the origin (smallest signed distance b*), asks for the support point s of
@@ -10,7 +10,7 @@
 // makes it exact. Every non-stopping round adds an input point strictly outside K, so
 // there are at most N − 7 rounds.
 //
-// Pitfalls handled (FAST_EPSILON.md): one tolerance for "beyond" and for the stop (the
+// Pitfalls handled (docs/fast-epsilon.md §2): one tolerance for "beyond" and for the stop (the
 // stop test for F* is the visibility test for F*, so a round can never find nothing to
 // do); planes computed relative to an interior reference point c (the initial simplex's
 // centroid, inside K for ever), never the origin; ties broken by the smallest index

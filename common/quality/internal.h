@@ -1,5 +1,5 @@
 #pragma once
-// Private to dtgrasp_quality (and its tests/benchmark): the two hull back ends and the
+// Private to dtgrasp_quality (and its tests and benchmark): the two hull back ends and the
 // tolerances they share. No qhull types here.
 
 #include <array>

@@ -9,7 +9,7 @@
 //
 // Two implementations of ε:
 //   * Method::kFast  — an exact inner-polytope growth (Zheng 2013 / EPA, see
-//     ../shared/FAST_EPSILON.md): support-point queries and a local beneath-beyond
+//     docs/fast-epsilon.md): support-point queries and a local beneath-beyond
 //     update near the facets closest to the origin. It stops with a certificate: the
 //     returned ε is the distance to a facet hyperplane of the true hull. 20–100× faster
 //     than the full hull at N ≈ 40–120 wrenches.

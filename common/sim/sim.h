@@ -1,5 +1,5 @@
 #pragma once
-// Grasp simulation on the original mesh (DESIGN.md §1.6): the hand approaches from a
+// Grasp simulation on the original mesh (docs/method.md §6): the hand approaches from a
 // start pose until it touches, closes its fingers as GraspIt!'s autoGrasp does
 // (couplings, breakaway, each finger on its own, spread held), and the contacts within
 // the contact threshold are reported on the object's surface, with the quality of the
@@ -10,7 +10,7 @@
 // bisection between a free and an overlapping configuration, and steps are kept below half
 // the thinnest link (a primitive that jumps wholly inside the mesh is not seen).
 //
-// Threading (STYLE.md 6): SimModel is immutable and shared; each thread owns a SimData
+// Threading (docs/conventions.md §6): SimModel is immutable and shared; each thread owns a SimData
 // (its ODE geoms) and calls Evaluate with it. Evaluate is deterministic: the same model
 // and request give bitwise the same result, on any thread, whatever ran before.
 // Debian's ODE 0.16 is built without thread-local collision caches (no

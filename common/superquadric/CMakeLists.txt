@@ -1,4 +1,4 @@
-# Superquadric model, fit and decomposition tree (paper §II, DESIGN.md §1.3-1.4).
+# Superquadric model, fit and decomposition tree (paper §II, docs/method.md §3-4).
 add_library(dtgrasp_superquadric
   superquadric.cpp
   fit.cpp

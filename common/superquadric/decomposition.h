@@ -1,6 +1,6 @@
 #pragma once
 // Split–merge decomposition of a point cloud into a binary tree of superquadrics
-// (Chevalier, Jaillet & Baskurt 2003 as used by Goldfeder et al. 2007; DESIGN.md §1.4).
+// (Chevalier, Jaillet & Baskurt 2003 as used by Goldfeder et al. 2007; docs/method.md §4).
 //
 // Split: fit one superquadric; while a part's relative fit error is above a threshold,
 // cut it by the plane through its centroid orthogonal to its principal axis. Merge:

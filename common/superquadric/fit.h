@@ -1,5 +1,5 @@
 #pragma once
-// Least-squares fit of one superquadric to a point cloud (DESIGN.md §1.3): Levenberg–
+// Least-squares fit of one superquadric to a point cloud (docs/method.md §3): Levenberg–
 // Marquardt on the radial Euclidean distance over the 11 parameters (analytic Jacobian,
 // 11 x 11 normal equations, bounds by projection with an active set), three initial
 // guesses from the principal axes (each one as z_S), the best fit kept.

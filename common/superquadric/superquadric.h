@@ -1,5 +1,5 @@
 #pragma once
-// The superquadric (convex superellipsoid) model of DESIGN.md §1.3: sizes, shape
+// The superquadric (convex superellipsoid) model of docs/method.md §3: sizes, shape
 // exponents, pose; inside-outside function, radial Euclidean distance, normals, volume,
 // near-uniform surface samples and a mesh for pictures.
 
