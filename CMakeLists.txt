@@ -33,6 +33,15 @@ add_subdirectory(common)
 add_subdirectory(services)
 add_subdirectory(bench)
 
+# --- install: cmake --install build --prefix P ------------------------------------------
+# P/bin/dtgrasp (services/cli), P/share/dtgrasp/hands (found relative to the executable,
+# see hand::HandsSearchPath), P/share/dtgrasp/config, the docs in P/share/doc/dtgrasp.
+include(GNUInstallDirs)
+install(DIRECTORY hands/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dtgrasp/hands)
+install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dtgrasp/config)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
+
 if(DTGRASP_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -11,4 +11,11 @@ target_include_directories(dtgrasp_hand PUBLIC ${PROJECT_SOURCE_DIR}/common)
 target_link_libraries(dtgrasp_hand
   PUBLIC Eigen3::Eigen dtgrasp::geometry
   PRIVATE PkgConfig::URDFDOM yaml-cpp dtgrasp::objects)
-target_compile_definitions(dtgrasp_hand PRIVATE DTGRASP_HANDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}/hands")
+# Hands are found through $DTGRASP_HANDS_DIR, else next to the executable where
+# `cmake --install` puts them (bin/../share/dtgrasp/hands), else in the source tree.
+include(GNUInstallDirs)
+file(RELATIVE_PATH dtgrasp_hands_relative
+  "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}" "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/dtgrasp/hands")
+target_compile_definitions(dtgrasp_hand PRIVATE
+  DTGRASP_HANDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}/hands"
+  DTGRASP_HANDS_RELATIVE_TO_EXECUTABLE="${dtgrasp_hands_relative}")

@@ -106,6 +106,9 @@ void HandModel::ForwardKinematics(const std::vector<double>& joint_values,
 namespace {
 
 constexpr const char* kDefaultHandsDir = DTGRASP_HANDS_SOURCE_DIR;
+// Where `cmake --install` puts the hands, relative to the installed executable's folder
+// (CMAKE_INSTALL_BINDIR to CMAKE_INSTALL_DATADIR/dtgrasp/hands).
+constexpr const char* kHandsRelativeToExecutable = DTGRASP_HANDS_RELATIVE_TO_EXECUTABLE;
 
 std::string ReadFile(const std::filesystem::path& path, const std::string& what) {
   std::error_code ec;
@@ -535,13 +538,48 @@ class HandLoader {
 
 HandModel HandModel::Load(const std::filesystem::path& config_yaml) { return HandLoader(config_yaml).Load(); }
 
-std::filesystem::path HandsDir() {
-  if (const char* env = std::getenv("DTGRASP_HANDS_DIR"); env != nullptr && *env != '\0') return env;
-  return kDefaultHandsDir;
+std::vector<HandsFolder> HandsSearchPath(const std::string& env_hands_dir, const std::filesystem::path& executable) {
+  if (!env_hands_dir.empty()) return {{env_hands_dir, "$DTGRASP_HANDS_DIR"}};
+  std::vector<HandsFolder> out;
+  if (!executable.empty()) {
+    out.push_back({(executable.parent_path() / kHandsRelativeToExecutable).lexically_normal(),
+                   "next to the executable"});
+  }
+  out.push_back({kDefaultHandsDir, "the source tree"});
+  return out;
 }
 
-std::filesystem::path HandConfigPath(std::string_view name) {
-  return HandsDir() / std::string(name) / (std::string(name) + ".yaml");
+std::vector<HandsFolder> HandsSearchPath() {
+  const char* env = std::getenv("DTGRASP_HANDS_DIR");
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return HandsSearchPath(env != nullptr ? env : "", ec ? std::filesystem::path() : exe);
 }
+
+namespace {
+
+std::filesystem::path HandFile(const std::filesystem::path& folder, const std::string& name) {
+  return folder / name / (name + ".yaml");
+}
+
+}  // namespace
+
+std::filesystem::path HandsDir(std::string_view name) {
+  const std::string n(name);
+  if (n.empty() || n == "." || n == ".." || n.find('/') != std::string::npos) {
+    throw HandError("hand name \"" + n + "\" is not a folder name (expected e.g. \"barrett\")");
+  }
+  const std::vector<HandsFolder> folders = HandsSearchPath();
+  std::string looked;
+  for (const HandsFolder& f : folders) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(HandFile(f.path, n), ec)) return f.path;
+    looked += (looked.empty() ? "" : ", ") + HandFile(f.path, n).string() + " (" + f.origin + ")";
+  }
+  throw HandError("hand \"" + n + "\" not found: looked for " + looked +
+                  "; set DTGRASP_HANDS_DIR to the folder holding " + n + "/" + n + ".yaml, or pass --hand FILE");
+}
+
+std::filesystem::path HandConfigPath(std::string_view name) { return HandFile(HandsDir(name), std::string(name)); }
 
 }  // namespace dtgrasp::hand

@@ -166,10 +166,26 @@ class HandModel {
   friend class HandLoader;
 };
 
-/// The folder holding the hand descriptions (hands/<name>/<name>.yaml): the environment
-/// variable DTGRASP_HANDS_DIR if set, else the source tree's hands/.
-std::filesystem::path HandsDir();
-/// HandsDir() / name / (name + ".yaml"), e.g. HandConfigPath("barrett").
+/// The folders searched for hand descriptions (<folder>/<name>/<name>.yaml), in order:
+/// only $DTGRASP_HANDS_DIR when that is set (and not empty); else the installed data next
+/// to the running executable, <exe folder>/../share/dtgrasp/hands (so an installed or
+/// moved binary finds its hands), then the source tree's hands/ (the build tree's
+/// binaries). Each entry says where it came from ("$DTGRASP_HANDS_DIR", "next to the
+/// executable", "the source tree").
+struct HandsFolder {
+  std::filesystem::path path;
+  std::string origin;
+};
+std::vector<HandsFolder> HandsSearchPath();
+/// The same for an explicit environment value and executable path (empty: not set or
+/// not known), for tests.
+std::vector<HandsFolder> HandsSearchPath(const std::string& env_hands_dir, const std::filesystem::path& executable);
+/// The first folder of HandsSearchPath() that holds `name`/`name`.yaml (by default the
+/// Barrett's). Throws HandError as HandConfigPath.
+std::filesystem::path HandsDir(std::string_view name = "barrett");
+/// HandsDir(name) / name / (name + ".yaml"), e.g. HandConfigPath("barrett").
+/// Throws HandError for a name that is not a plain folder name, or when no folder holds
+/// the hand: the message lists every file looked for.
 std::filesystem::path HandConfigPath(std::string_view name);
 
 }  // namespace dtgrasp::hand

@@ -9,3 +9,6 @@ add_executable(dtgrasp
   plan.cpp
 )
 target_link_libraries(dtgrasp PRIVATE dtgrasp::geometry dtgrasp::objects dtgrasp::archive dtgrasp::superquadric dtgrasp::quality dtgrasp::sim dtgrasp::planner dtgrasp::hand CLI11::CLI11 Threads::Threads)
+
+include(GNUInstallDirs)
+install(TARGETS dtgrasp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
