@@ -2,8 +2,8 @@
 // A robot hand as data: kinematic tree, collision shapes, and how it grasps (which joints
 // close together at which ratios, which break away, the spread preset). Loaded once into
 // an immutable HandModel from a URDF plus a grasp config (YAML); each evaluation keeps
-// its own HandState (STYLE.md 6). Frames: H is the palm link's frame, L a link's frame,
-// J a joint's frame (common/math/NOTATION.md). Units SI.
+// its own HandState (docs/conventions.md §6). Frames: H is the palm link's frame, L a
+// link's frame, J a joint's frame (common/math/NOTATION.md). Units SI.
 
 #include <cstddef>
 #include <filesystem>
@@ -87,8 +87,8 @@ struct GraspSettings {
   double contact_merge_distance = 0.003;  ///< m, [0, 0.05]
 };
 
-/// Per-evaluation state of a hand (STYLE.md 6): joint values and which joints have
-/// stopped (broken away). Made by HandModel::MakeState, changed through the model.
+/// Per-evaluation state of a hand (docs/conventions.md §6): joint values and which joints
+/// have stopped (broken away). Made by HandModel::MakeState, changed through the model.
 struct HandState {
   std::vector<double> joint_values;  ///< per joint, rad (0 for fixed joints)
   std::vector<double> finger_values; ///< per closing DOF, rad
@@ -166,10 +166,26 @@ class HandModel {
   friend class HandLoader;
 };
 
-/// The folder holding the hand descriptions (hands/<name>/<name>.yaml): the environment
-/// variable DTGRASP_HANDS_DIR if set, else the source tree's hands/.
-std::filesystem::path HandsDir();
-/// HandsDir() / name / (name + ".yaml"), e.g. HandConfigPath("barrett").
+/// The folders searched for hand descriptions (<folder>/<name>/<name>.yaml), in order:
+/// only $DTGRASP_HANDS_DIR when that is set (and not empty); else the installed data next
+/// to the running executable, <exe folder>/../share/dtgrasp/hands (so an installed or
+/// moved binary finds its hands), then the source tree's hands/ (the build tree's
+/// binaries). Each entry says where it came from ("$DTGRASP_HANDS_DIR", "next to the
+/// executable", "the source tree").
+struct HandsFolder {
+  std::filesystem::path path;
+  std::string origin;
+};
+std::vector<HandsFolder> HandsSearchPath();
+/// The same for an explicit environment value and executable path (empty: not set or
+/// not known), for tests.
+std::vector<HandsFolder> HandsSearchPath(const std::string& env_hands_dir, const std::filesystem::path& executable);
+/// The first folder of HandsSearchPath() that holds `name`/`name`.yaml (by default the
+/// Barrett's). Throws HandError as HandConfigPath.
+std::filesystem::path HandsDir(std::string_view name = "barrett");
+/// HandsDir(name) / name / (name + ".yaml"), e.g. HandConfigPath("barrett").
+/// Throws HandError for a name that is not a plain folder name, or when no folder holds
+/// the hand: the message lists every file looked for.
 std::filesystem::path HandConfigPath(std::string_view name);
 
 }  // namespace dtgrasp::hand

@@ -9,7 +9,7 @@
 //
 // Two implementations of ε:
 //   * Method::kFast  — an exact inner-polytope growth (Zheng 2013 / EPA, see
-//     ../shared/FAST_EPSILON.md): support-point queries and a local beneath-beyond
+//     docs/fast-epsilon.md): support-point queries and a local beneath-beyond
 //     update near the facets closest to the origin. It stops with a certificate: the
 //     returned ε is the distance to a facet hyperplane of the true hull. 20–100× faster
 //     than the full hull at N ≈ 40–120 wrenches.
@@ -43,7 +43,8 @@ struct QualityRequest {
   /// Coulomb friction coefficient, ≥ 0 and finite. 1.0 = rubber on plastic (GraspIt!).
   /// μ = 0 gives frictionless contacts: one wrench (the normal) per contact.
   double mu = 1.0;
-  /// Edges of each linearised friction cone (GraspIt!: 8), in [3, 1000]; ignored if μ = 0.
+  /// Edges of each linearised friction cone (GraspIt!: 8); ignored if μ = 0. Range
+  /// math::kFrictionConeEdgesRange ([3, 1000], math/ranges.h).
   int cone_edges = 8;
   /// Centre of mass of the object, in O: torques are taken about it.
   Eigen::Vector3d p_OCm = Eigen::Vector3d::Zero();
