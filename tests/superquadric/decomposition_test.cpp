@@ -293,7 +293,9 @@ TEST(DecompositionTest, HandlesExactlyFlatParts) {
       EXPECT_EQ(node.fit_status == FitStatus::kFlat, coplanar) << "n " << n << " node " << node.id;
       flat += coplanar;
     }
-    if (n == 6) EXPECT_GE(flat, 2);  // the leaves lie in one sheet or the other
+    if (n == 6) {
+      EXPECT_GE(flat, 2);  // the leaves lie in one sheet or the other
+    }
   }
 }
 
