@@ -260,7 +260,7 @@ TEST(DecompositionTest, RejectsBadInput) {
   DTGRASP_EXPECT_THROWS_MESSAGE(config.Validate(), std::invalid_argument, "max_iterations");
   DTGRASP_EXPECT_THROWS_MESSAGE(good.PartsAtLevel(7), std::out_of_range, "level 7");
   DTGRASP_EXPECT_THROWS_MESSAGE(good.NodesOfLevel(0), std::out_of_range, "level 0");
-  DTGRASP_EXPECT_THROWS_MESSAGE(DecomposeMesh(geometry::TriangleMesh{}), geometry::MeshError, "");
+  DTGRASP_EXPECT_THROWS_MESSAGE(DecomposeMesh(geometry::TriangleMesh{}), geometry::MeshError, "no surface area");
 }
 
 // Two perpendicular sheets without thickness: parts that lie exactly in a plane, which
