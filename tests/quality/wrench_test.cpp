@@ -24,25 +24,89 @@ QualityRequest Request(double mu = 1.0, double max_radius = 0.1) {
   return r;
 }
 
-TEST(ContactWrenchesTest, PyramidEdgesFollowGraspIt) {
-  // A contact at p pushing along n = −z: tx = normalise(n × x̂) = −ŷ, ty = n × tx = −x̂.
+TEST(ContactWrenchesTest, PyramidEdgesMatchHandWorkedValues) {
+  // A contact at p pushing along n = −z, μ = 0.5, centre of mass Cm, max radius 0.1.
+  // By hand: tx = normalise(n × x̂) = −ŷ, ty = n × tx = −x̂, so edge k (θ = kπ/4) is
+  // f_k = (−0.5 sin θ, −0.5 cos θ, −1); with r = p − Cm = (0.01, 0.02, 0.04),
+  // τ_k = r × f_k / 0.1 = (−0.2 − 0.4 f_y, 0.1 + 0.4 f_x, 0.1 f_y − 0.2 f_x).
   const Contact c{Eigen::Vector3d(0.01, 0.02, 0.05), -Eigen::Vector3d::UnitZ()};
   QualityRequest r = Request(0.5, 0.1);
   r.p_OCm = Eigen::Vector3d(0.0, 0.0, 0.01);
   const WrenchMatrix w = ContactWrenches({c}, r);
   ASSERT_EQ(w.cols(), 8);
-  const Eigen::Vector3d n = -Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d tx = -Eigen::Vector3d::UnitY();
-  const Eigen::Vector3d ty = -Eigen::Vector3d::UnitX();
+  const double s = std::sqrt(2.0) / 4.0;  // 0.5 sin 45°
+  const double force[8][3] = {{0, -0.5, -1}, {-s, -s, -1}, {-0.5, 0, -1}, {-s, s, -1},
+                              {0, 0.5, -1},  {s, s, -1},   {0.5, 0, -1},  {s, -s, -1}};
+  const double torque[8][3] = {{0, 0.1, -0.05},
+                               {-0.2 + 0.4 * s, 0.1 - 0.4 * s, 0.1 * s},
+                               {-0.2, -0.1, 0.1},
+                               {-0.2 - 0.4 * s, 0.1 - 0.4 * s, 0.3 * s},
+                               {-0.4, 0.1, 0.05},
+                               {-0.2 - 0.4 * s, 0.1 + 0.4 * s, -0.1 * s},
+                               {-0.2, 0.3, -0.1},
+                               {-0.2 + 0.4 * s, 0.1 + 0.4 * s, -0.3 * s}};
   for (int k = 0; k < 8; ++k) {
-    const double theta = 2 * kPi * k / 8;
-    const Eigen::Vector3d f = n + 0.5 * (std::cos(theta) * tx + std::sin(theta) * ty);
-    const Eigen::Vector3d tau = (c.p_OC - r.p_OCm).cross(f) / 0.1;
-    EXPECT_NEAR((w.col(k).head<3>() - f).norm(), 0.0, 1e-15) << "edge " << k;
-    EXPECT_NEAR((w.col(k).tail<3>() - tau).norm(), 0.0, 1e-14) << "edge " << k;
-    // Unit normal force, tangential part of length μ (unnormalised edges).
-    EXPECT_NEAR(w.col(k).head<3>().dot(n), 1.0, 1e-15);
-    EXPECT_NEAR((w.col(k).head<3>() - n).norm(), 0.5, 1e-15);
+    const Eigen::Vector3d f(force[k][0], force[k][1], force[k][2]);
+    const Eigen::Vector3d tau(torque[k][0], torque[k][1], torque[k][2]);
+    EXPECT_LT((w.col(k).head<3>() - f).norm(), 1e-15) << "edge " << k << ": " << w.col(k).transpose();
+    EXPECT_LT((w.col(k).tail<3>() - tau).norm(), 1e-14) << "edge " << k << ": " << w.col(k).transpose();
+  }
+}
+
+// Properties of the linearised cone that hold for any normal, checked on oblique ones
+// and one within 1e-9 of x̂ (where the tangent frame switches to ẑ).
+TEST(ContactWrenchesTest, EdgesLieOnTheFrictionConeEvenlyAroundTheNormal) {
+  const std::vector<Eigen::Vector3d> normals = {
+      Eigen::Vector3d(0.6, 0.0, -0.8), Eigen::Vector3d(0.48, 0.6, 0.64), Eigen::Vector3d(-2, 3, -6) / 7.0,
+      Eigen::Vector3d(1.0, 1e-5, 0.0).normalized(), Eigen::Vector3d(-1.0, 0.0, 0.0)};
+  for (const double mu : {0.3, 1.0}) {
+    for (const int edges : {3, 8, 13}) {
+      for (const Eigen::Vector3d& n : normals) {
+        SCOPED_TRACE("mu " + std::to_string(mu) + ", " + std::to_string(edges) + " edges, n = (" +
+                     std::to_string(n.x()) + ", " + std::to_string(n.y()) + ", " + std::to_string(n.z()) + ")");
+        QualityRequest r = Request(mu, 0.05);
+        r.cone_edges = edges;
+        const Eigen::Vector3d p(0.02, -0.01, 0.03);
+        const WrenchMatrix w = ContactWrenches({Contact{p, n}}, r);
+        ASSERT_EQ(w.cols(), edges);
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        for (int k = 0; k < edges; ++k) {
+          const Eigen::Vector3d f = w.col(k).head<3>();
+          sum += f;
+          // Unit normal force, tangential part μ: on the cone of half-angle atan μ.
+          EXPECT_NEAR(f.dot(n), 1.0, 1e-12) << "edge " << k;
+          EXPECT_NEAR((f - n).norm(), mu, 1e-12) << "edge " << k;
+          EXPECT_NEAR(std::atan2(f.cross(n).norm(), f.dot(n)), std::atan(mu), 1e-12) << "edge " << k;
+          // Neighbours 2π/K apart, turning counter-clockwise about n.
+          const Eigen::Vector3d t0 = f - n, t1 = w.col((k + 1) % edges).head<3>() - n;
+          EXPECT_NEAR(std::atan2(t0.cross(t1).dot(n), t0.dot(t1)), 2 * kPi / edges, 1e-12) << "edge " << k;
+          // A torque is orthogonal to its lever arm (the centre of mass is the origin) and
+          // to its force.
+          const Eigen::Vector3d tau = w.col(k).tail<3>();
+          EXPECT_NEAR(tau.dot(p), 0.0, 1e-15) << "edge " << k;
+          EXPECT_NEAR(tau.dot(f), 0.0, 1e-14) << "edge " << k;
+        }
+        // The edges are symmetric about the normal: they sum to K n.
+        EXPECT_LT((sum - edges * n).norm(), 1e-12);
+      }
+    }
+  }
+}
+
+TEST(ContactWrenchesTest, ObliqueNormalMatchesHandWorkedEdges) {
+  // n = (0.6, 0, −0.8): n × x̂ = (0, −0.8, 0), so tx = −ŷ; ty = n × tx = (−0.8, 0, −0.6).
+  // μ = 1: edge 0 = n + tx, edge 2 (θ = π/2) = n + ty, edge 4 = n − tx, edge 6 = n − ty.
+  // The contact 5 cm from the centre along ŷ, max radius 5 cm: τ = ŷ × f = (f_z, 0, −f_x).
+  const Contact c{Eigen::Vector3d(0.0, 0.05, 0.0), Eigen::Vector3d(0.6, 0.0, -0.8)};
+  const WrenchMatrix w = ContactWrenches({c}, Request(1.0, 0.05));
+  ASSERT_EQ(w.cols(), 8);
+  const double want[4][6] = {{0.6, -1.0, -0.8, -0.8, 0.0, -0.6},
+                             {-0.2, 0.0, -1.4, -1.4, 0.0, 0.2},
+                             {0.6, 1.0, -0.8, -0.8, 0.0, -0.6},
+                             {1.4, 0.0, -0.2, -0.2, 0.0, -1.4}};
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Matrix<double, 6, 1> expected = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(want[i]);
+    EXPECT_LT((w.col(2 * i) - expected).norm(), 1e-15) << "edge " << 2 * i << ": " << w.col(2 * i).transpose();
   }
 }
 
