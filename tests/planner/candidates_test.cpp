@@ -8,6 +8,7 @@
 #include <map>
 #include <numbers>
 #include <set>
+#include <string>
 
 #include "fixture/fixture.h"
 #include "hand/hand_model.h"
@@ -78,16 +79,7 @@ TEST(CandidatesTest, ThreeOrientationsPerPointWithThumbsOrthogonalToTheApproach)
   for (const auto& [i, group] : by_point) {
     SCOPED_TRACE("point " + std::to_string(i));
     const Eigen::Vector3d approach = -sq.Normal(group.front()->p_OA);
-    std::vector<Eigen::Vector3d> thumbs;
-    for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector3d cross = approach.cross(R_OS.col(k));
-      if (cross.norm() < config.min_cross) continue;
-      bool duplicate = false;
-      for (const Eigen::Vector3d& t : thumbs)
-        duplicate = duplicate || t.dot(cross.normalized()) >= same_thumb;
-      if (!duplicate) thumbs.push_back(cross.normalized());
-    }
-    EXPECT_EQ(group.size(), thumbs.size());
+    ASSERT_LE(group.size(), 3u);
     points_with_three += group.size() == 3;
     for (const Candidate* c : group) {
       EXPECT_EQ(c->id.node, 4);
@@ -95,9 +87,10 @@ TEST(CandidatesTest, ThreeOrientationsPerPointWithThumbsOrthogonalToTheApproach)
       EXPECT_LT((c->approach_O - approach).norm(), 1e-9);
       EXPECT_NEAR(c->thumb_O.norm(), 1.0, 1e-12);
       EXPECT_NEAR(c->thumb_O.dot(c->approach_O), 0.0, 1e-12);
-      // The thumb is the normalised cross product with its principal axis.
+      // The thumb is the direction of the approach × its principal axis (paper §III).
       const Eigen::Vector3d cross = approach.cross(R_OS.col(c->id.orientation));
-      EXPECT_LT((c->thumb_O - cross.normalized()).norm(), 1e-9);
+      EXPECT_GT(c->thumb_O.dot(cross), 0.0);
+      EXPECT_LT(c->thumb_O.cross(cross).norm(), 1e-9 * cross.norm());
       // The start pose: the hand's axes land on the approach and the thumb, right-handed,
       // its origin `standoff` out along the normal.
       const Eigen::Matrix3d R_OH = c->X_OH.linear();
@@ -115,7 +108,83 @@ TEST(CandidatesTest, ThreeOrientationsPerPointWithThumbsOrthogonalToTheApproach)
         EXPECT_LT(group[a]->thumb_O.dot(group[b]->thumb_O), same_thumb);
       }
   }
+  // A generic approach is parallel to no axis and in no plane of two: three orientations.
   EXPECT_GT(points_with_three, static_cast<int>(by_point.size()) / 2);
+}
+
+// The skip rules against hand-worked cases. A can-shaped superquadric (round in x–y,
+// e2 = 1; flat caps, e1 = 0.1), turned and moved so that S and O differ. With the normal
+// n in S and the approach a = −n, the three thumbs are a × x̂, a × ŷ, a × ẑ normalised:
+//   on a cap, n = (0, 0, σ):         a × x̂ = (0, −σ, 0), a × ŷ = (σ, 0, 0), a × ẑ = 0:
+//                                    orientations {0, 1}, thumbs −σŷ and σx̂;
+//   on the side, n = (c, s, 0):      a × x̂ = (0, 0, s), a × ŷ = (0, 0, −c), a × ẑ = (−s, c, 0):
+//     |s| < 0.1 (min_cross):         x̂ skipped: {1, 2};
+//     |c| < 0.1:                     ŷ skipped: {0, 2};
+//     else s c > 0:                  thumbs +ẑ and −ẑ (or −ẑ and +ẑ), different grasps: {0, 1, 2};
+//     else s c < 0:                  the same thumb twice, the second dropped: {0, 2};
+//   the side's ẑ thumb is (−s, c, 0), its x̂ thumb sign(s) ẑ, its ŷ thumb −sign(c) ẑ.
+TEST(CandidatesTest, SkipRulesMatchHandWorkedCasesOnACan) {
+  superquadric::Superquadric sq;
+  sq.a = Eigen::Vector3d(0.04, 0.04, 0.07);
+  sq.e1 = 0.1;
+  sq.e2 = 1.0;
+  sq.X_OS = Eigen::Translation3d(-0.03, 0.02, 0.01) *
+            Eigen::AngleAxisd(0.7, Eigen::Vector3d(2.0, -1.0, 1.0).normalized());
+  const Eigen::Matrix3d R_OS = sq.X_OS.linear();
+  CandidateConfig config;  // min_cross 0.1, duplicate thumbs within 1°
+  config.spacing = 0.01;   // enough points near the axes
+  const std::vector<Candidate> candidates = GenerateCandidates(sq, 0, 1, Barrett(), config);
+  std::map<int, std::map<int, Eigen::Vector3d>> thumbs_S;  // point -> orientation -> thumb in S
+  std::map<int, Eigen::Vector3d> normal_S;
+  for (const Candidate& c : candidates) {
+    thumbs_S[c.id.point][c.id.orientation] = R_OS.transpose() * c.thumb_O;
+    normal_S[c.id.point] = R_OS.transpose() * c.nhat_OA;
+  }
+  const auto sign = [](double v) { return v > 0.0 ? 1.0 : -1.0; };
+  const Eigen::Vector3d x(1, 0, 0), y(0, 1, 0), z(0, 0, 1);
+  std::map<std::string, int> seen;
+  for (const auto& [i, n] : normal_S) {
+    SCOPED_TRACE("point " + std::to_string(i) + ", n_S = " + std::to_string(n.x()) + " " + std::to_string(n.y()) +
+                 " " + std::to_string(n.z()));
+    std::map<int, Eigen::Vector3d> want;
+    std::string kind;
+    if (std::hypot(n.x(), n.y()) < 1e-4) {  // a cap, away from its rounded rim
+      const double sigma = sign(n.z());
+      want = {{0, -sigma * y}, {1, sigma * x}};
+      kind = "cap";
+    } else if (std::abs(n.z()) < 1e-4) {  // the side, away from the rims
+      const double c = n.x(), s = n.y();
+      const double near = 0.02;  // leave out points within 0.02 of the min_cross boundary
+      if (std::abs(std::abs(s) - config.min_cross) < near || std::abs(std::abs(c) - config.min_cross) < near) continue;
+      const Eigen::Vector3d side(-s, c, 0.0);
+      if (std::abs(s) < config.min_cross) {
+        want = {{1, -sign(c) * z}, {2, side}};
+        kind = "side along x";
+      } else if (std::abs(c) < config.min_cross) {
+        want = {{0, sign(s) * z}, {2, side}};
+        kind = "side along y";
+      } else if (s * c > 0.0) {
+        want = {{0, sign(s) * z}, {1, -sign(c) * z}, {2, side}};
+        kind = "side, opposite thumbs";
+      } else {
+        want = {{0, sign(s) * z}, {2, side}};
+        kind = "side, same thumb";
+      }
+    } else {
+      continue;  // the rims: not hand-worked
+    }
+    ++seen[kind];
+    const std::map<int, Eigen::Vector3d>& got = thumbs_S[i];
+    ASSERT_EQ(got.size(), want.size()) << kind;
+    for (const auto& [k, thumb] : want) {
+      ASSERT_EQ(got.count(k), 1u) << kind << ": orientation " << k << " missing";
+      EXPECT_LT((got.at(k) - thumb).norm(), 1e-3) << kind << ": orientation " << k;
+    }
+  }
+  // Every case occurred, so none of the expectations above was vacuous.
+  for (const char* kind : {"cap", "side along x", "side along y", "side, opposite thumbs", "side, same thumb"}) {
+    EXPECT_GE(seen[kind], 2) << kind;
+  }
 }
 
 TEST(CandidatesTest, AnAxisAlongTheApproachIsSkipped) {
