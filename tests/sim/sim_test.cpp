@@ -84,6 +84,12 @@ double AnalyticPenetration(const hand::HandModel& hand, const Eigen::Isometry3d&
   return depth;
 }
 
+// The deepest a link may be inside the object at the end: a link stops when it comes
+// within the contact threshold of the surface (the bisection ends at half of it), so
+// neither ODE's overlap nor the depth into the ideal solid (the mesh is inscribed in it
+// by less than 0.02 mm) may reach the threshold.
+double PenetrationTolerance(const hand::HandModel& hand) { return hand.settings().contact_threshold; }
+
 bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 bool SameBits(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0;
@@ -195,8 +201,8 @@ void ExpectGrasp(const Case& c, int* total_contacts = nullptr, double* epsilon =
     EXPECT_EQ(r.fingers[f].stop, FingerStop::kContact) << "finger " << f;
     EXPECT_GE(per_finger[f], 1) << "finger " << f;
   }
-  EXPECT_LT(o.ode_penetration, 0.0005);
-  EXPECT_LT(o.analytic_penetration, 0.0005);
+  EXPECT_LT(o.ode_penetration, PenetrationTolerance(model.hand()));
+  EXPECT_LT(o.analytic_penetration, PenetrationTolerance(model.hand()));
   ExpectLimitsRespected(model.hand(), r);
   for (const Contact& k : r.contacts) {
     EXPECT_NEAR(c.sdf(k.p_OC), 0.0, 1e-4) << k.link_name;          // on the surface
@@ -290,8 +296,8 @@ TEST(SimTest, BreakawayProximalStopsDistalClosesOn) {
               dof.joints[1].ratio * r.joint_values[static_cast<std::size_t>(prox)] + 0.01);
     EXPECT_NEAR(r.joint_values[static_cast<std::size_t>(dist)], dof.joints[1].ratio * r.fingers[f].value, 1e-12);
   }
-  EXPECT_LT(o.ode_penetration, 0.0005);
-  EXPECT_LT(o.analytic_penetration, 0.0005);
+  EXPECT_LT(o.ode_penetration, PenetrationTolerance(hand));
+  EXPECT_LT(o.analytic_penetration, PenetrationTolerance(hand));
   ExpectLimitsRespected(hand, r);
   EXPECT_TRUE(r.force_closure);
 }
