@@ -192,6 +192,135 @@ TEST(PlannerTest, ABudgetEndingWhereGreedyStopsAnywayIsNotReportedAsReached) {
   EXPECT_EQ(full_cut.stats.levels.size(), 1u);
 }
 
+// --- the greedy descent ------------------------------------------------------------------
+//
+// On every procedural object the root's candidates already reach ε >= 0.1: the Barrett's
+// open fingers span about 33 cm, so it wraps anything up to the objects' 25 cm, and ε is
+// normalised by the object's max radius, so a part small against the whole never reaches
+// 0.1 however well it is held. The objects tried for a natural root failure (thin-bar
+// dumbbells, plates with a knob, boxes with a handle, spheres and boxes up to 24 cm) either
+// had stable root grasps or put both the root's best ε and the deeper levels' best within
+// 0.01–0.03 of 0.1, where a millimetre of a dimension flips the stopping level. So these
+// tests make the upper levels fail for certain instead: the fits of every node above
+// level K are moved 1 m off the object, as a fit that landed beside its points would be
+// (the Levenberg–Marquardt fit does return semi-axes of 24 cm for a 4.4 cm thin dumbbell).
+// Their candidates then start more than 0.4 m from the object (1 m minus the fit's size,
+// the 8 cm standoff, the 15 cm travel and the hand's 20 cm reach) and all miss; the nodes
+// from level K on are the real fits, whose candidates do reach ε >= 0.1 on the cylinder.
+
+constexpr double kMovedOff = 1.0;  // m along x_O
+
+superquadric::DecompositionTree WithUpperLevelsMovedOff(const superquadric::DecompositionTree& tree, int level) {
+  superquadric::DecompositionTree moved = tree;
+  for (superquadric::DecompositionNode& node : moved.nodes) {
+    if (node.level < level) node.superquadric.X_OS.translation().x() += kMovedOff;
+  }
+  return moved;
+}
+
+// Evaluations by candidate id.
+std::map<CandidateId, const Evaluation*> ById(const PlanResult& r) {
+  std::map<CandidateId, const Evaluation*> by_id;
+  for (const Evaluation& e : r.evaluations) by_id.emplace(e.candidate.id, &e);
+  return by_id;
+}
+
+TEST(PlannerTest, GreedyDescendsLevelByLevelToTheFirstLevelThatReachesTheThreshold) {
+  const Scene& scene = GetScene("cylinder");
+  constexpr int kStop = 3;  // levels 1 and 2 moved off: greedy must plan 1, 2, 3 and stop
+  const superquadric::DecompositionTree tree = WithUpperLevelsMovedOff(scene.tree, kStop);
+  const PlannerConfig c = TestConfig(Mode::kGreedy);
+  ASSERT_EQ(c.threshold, 0.1);  // the paper's
+  const PlanResult r = Plan(*scene.model, tree, c);
+  ExpectStatsConsistent(r, c.threshold);
+
+  ASSERT_EQ(r.stats.levels.size(), static_cast<std::size_t>(kStop)) << "greedy planned the wrong number of levels";
+  for (int level = 1; level <= kStop; ++level) {
+    SCOPED_TRACE("level " + std::to_string(level));
+    const LevelStats& l = r.stats.levels[static_cast<std::size_t>(level - 1)];
+    EXPECT_EQ(l.level, level);
+    EXPECT_EQ(l.nodes, tree.NodesOfLevel(level));
+    EXPECT_GT(l.simulated, 0u);
+    if (level < kStop) {
+      // The moved fits: every candidate simulated, none touches, so nothing is stable.
+      EXPECT_EQ(l.simulated, l.generated);
+      EXPECT_EQ(l.missed, l.simulated);
+      EXPECT_EQ(l.stable, 0u);
+      EXPECT_LT(l.best_epsilon, c.threshold);
+    } else {
+      EXPECT_GE(l.best_epsilon, c.threshold);
+      EXPECT_GT(l.stable, 0u);
+    }
+  }
+  EXPECT_TRUE(r.stats.greedy_stopped);
+  EXPECT_FALSE(r.stats.budget_reached);
+  EXPECT_GE(r.stats.best_epsilon, c.threshold);
+
+  // Nothing below the stopping level was simulated.
+  std::set<int> planned;
+  for (int level = 1; level <= kStop; ++level)
+    for (int n : tree.NodesOfLevel(level)) planned.insert(n);
+  EXPECT_EQ(NodesSimulated(r), planned);
+  for (const Evaluation& e : r.evaluations) EXPECT_LE(e.candidate.level, kStop) << e.candidate.id.ToString();
+
+  // The stable grasps, and so the best reported ones, come from the nodes of that level.
+  const std::vector<int> stop_nodes = tree.NodesOfLevel(kStop);
+  for (const Evaluation& e : r.evaluations) {
+    if (e.epsilon() < c.threshold) continue;
+    EXPECT_EQ(e.candidate.level, kStop) << e.candidate.id.ToString();
+    EXPECT_NE(std::find(stop_nodes.begin(), stop_nodes.end(), e.candidate.id.node), stop_nodes.end())
+        << e.candidate.id.ToString();
+  }
+  ASSERT_FALSE(r.grasps.empty());
+  EXPECT_GE(r.grasps.front().epsilon, c.threshold);
+  for (const Grasp& g : r.grasps) {
+    if (!g.stable) continue;
+    EXPECT_EQ(g.level, kStop) << g.id.ToString();
+    EXPECT_EQ(g.level, tree.nodes[static_cast<std::size_t>(g.node)].level);
+  }
+}
+
+TEST(PlannerTest, GreedyStopsWhereRunningThatLevelAloneFirstReachesTheThreshold) {
+  // level=K plans the K-part decomposition (PartsAtLevel(K)): the nodes new at K and the
+  // older ones not yet split. Those older ones were planned in greedy's earlier rounds, so
+  // a level alone below the stop reaches no more than greedy did there (below the
+  // threshold), and the stopping level alone reaches at least what greedy's last round did.
+  const Scene& scene = GetScene("cylinder");
+  constexpr int kStop = 2;
+  const superquadric::DecompositionTree tree = WithUpperLevelsMovedOff(scene.tree, kStop);
+  const PlannerConfig c = TestConfig(Mode::kGreedy);
+  const PlanResult greedy = Plan(*scene.model, tree, c);
+  ASSERT_EQ(greedy.stats.levels.size(), static_cast<std::size_t>(kStop));
+  ASSERT_TRUE(greedy.stats.greedy_stopped);
+  const std::map<CandidateId, const Evaluation*> greedy_by_id = ById(greedy);
+  for (int k = 1; k <= kStop; ++k) {
+    SCOPED_TRACE("level=" + std::to_string(k));
+    const PlanResult alone = Plan(*scene.model, tree, TestConfig(Mode::kLevel, k));
+    ASSERT_EQ(alone.stats.levels.size(), 1u);
+    if (k < kStop) {
+      EXPECT_LT(alone.stats.best_epsilon, c.threshold);
+      EXPECT_EQ(alone.stats.stable, 0u);
+    } else {
+      EXPECT_GE(alone.stats.best_epsilon, c.threshold);
+      EXPECT_GE(alone.stats.best_epsilon, greedy.stats.levels.back().best_epsilon);
+    }
+    // A candidate simulated in both plans gives the same result: the levels differ only
+    // in which nodes they plan.
+    std::size_t shared = 0;
+    for (const Evaluation& e : alone.evaluations) {
+      const auto it = greedy_by_id.find(e.candidate.id);
+      if (it == greedy_by_id.end()) continue;
+      ++shared;
+      EXPECT_EQ(e.result.status, it->second->result.status) << e.candidate.id.ToString();
+      EXPECT_EQ(e.epsilon(), it->second->epsilon()) << e.candidate.id.ToString();
+    }
+    // The new nodes of level k are in its decomposition, so their candidates are shared.
+    std::size_t new_at_k = 0;
+    for (const Evaluation& e : greedy.evaluations) new_at_k += e.candidate.level == k;
+    EXPECT_GE(shared, new_at_k);
+  }
+}
+
 // --- ranking and the reported grasps -----------------------------------------------------
 
 TEST(PlannerTest, ReportedGraspsAreDistinctLeadersAndReevaluateTheSame) {
