@@ -203,10 +203,11 @@ TEST(PlannerTest, ABudgetEndingWhereGreedyStopsAnywayIsNotReportedAsReached) {
 // 0.01–0.03 of 0.1, where a millimetre of a dimension flips the stopping level. So these
 // tests make the upper levels fail for certain instead: the fits of every node above
 // level K are moved 1 m off the object, as a fit that landed beside its points would be
-// (the Levenberg–Marquardt fit does return semi-axes of 24 cm for a 4.4 cm thin dumbbell).
-// Their candidates then start more than 0.4 m from the object (1 m minus the fit's size,
-// the 8 cm standoff, the 15 cm travel and the hand's 20 cm reach) and all miss; the nodes
-// from level K on are the real fits, whose candidates do reach ε >= 0.1 on the cylinder.
+// (fits that far off do occur: on MakeDumbbell(0.022, 0.005, 0.23), 4.4 cm wide, the root's
+// semi-axes came out at 24 cm). No part of the hand then comes within 0.4 m of the object
+// (1 m less the fit's size, the 8 cm standoff, the 15 cm travel, the hand's 21 cm reach and
+// the cylinder's 7 cm radius), so all their candidates miss, which the tests check; the
+// nodes from level K on are the real fits, whose candidates reach ε >= 0.1 on the cylinder.
 
 constexpr double kMovedOff = 1.0;  // m along x_O
 
