@@ -1,4 +1,5 @@
 #include "planner/candidates.h"
+#include "math/errors.h"
 
 #include <cmath>
 #include <numbers>
@@ -9,11 +10,7 @@ namespace dtgrasp::planner {
 
 namespace {
 
-[[noreturn]] void ThrowConfig(const std::string& field, double value, const std::string& range) {
-  std::ostringstream msg;
-  msg << "CandidateConfig." << field << " = " << value << " is out of range " << range;
-  throw std::invalid_argument(msg.str());
-}
+constexpr std::string_view kConfig = "CandidateConfig";  // the struct Validate() names in its errors
 
 bool UnitAndOrthogonal(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::abs(a.norm() - 1.0) <= 1e-6 && std::abs(b.norm() - 1.0) <= 1e-6 && std::abs(a.dot(b)) <= 1e-6;
@@ -32,15 +29,15 @@ std::uint64_t CandidateId::Key() const {
 }
 
 void CandidateConfig::Validate() const {
-  if (!(std::isfinite(spacing) && spacing > 0.0)) ThrowConfig("spacing", spacing, "(0, inf) m");
-  if (!(standoff >= 0.0 && standoff <= 1.0)) ThrowConfig("standoff", standoff, "[0, 1] m");
-  if (!(min_cross >= 0.0 && min_cross < 1.0)) ThrowConfig("min_cross", min_cross, "[0, 1)");
+  if (!(std::isfinite(spacing) && spacing > 0.0)) math::ThrowOutOfRange(kConfig, "spacing", spacing, "(0, inf) m");
+  if (!(standoff >= 0.0 && standoff <= 1.0)) math::ThrowOutOfRange(kConfig, "standoff", standoff, "[0, 1] m");
+  if (!(min_cross >= 0.0 && min_cross < 1.0)) math::ThrowOutOfRange(kConfig, "min_cross", min_cross, "[0, 1)");
   if (!(duplicate_thumb_deg >= 0.0 && duplicate_thumb_deg < 90.0)) {
-    ThrowConfig("duplicate_thumb_deg", duplicate_thumb_deg, "[0, 90) deg");
+    math::ThrowOutOfRange(kConfig, "duplicate_thumb_deg", duplicate_thumb_deg, "[0, 90) deg");
   }
-  if (spread && !std::isfinite(*spread)) ThrowConfig("spread", *spread, "finite rad");
+  if (spread && !std::isfinite(*spread)) math::ThrowOutOfRange(kConfig, "spread", *spread, "finite rad");
   if (!(std::isfinite(candidates_per_cell) && candidates_per_cell > 0.0)) {
-    ThrowConfig("candidates_per_cell", candidates_per_cell, "(0, inf)");
+    math::ThrowOutOfRange(kConfig, "candidates_per_cell", candidates_per_cell, "(0, inf)");
   }
 }
 

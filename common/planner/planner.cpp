@@ -16,22 +16,17 @@
 
 #include "math/ranges.h"
 #include "quality/quality.h"
+#include "math/errors.h"
+#include "math/clock.h"
 
 namespace dtgrasp::planner {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using math::Clock;
+using math::Seconds;
 
-double Seconds(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double>(b - a).count();
-}
-
-[[noreturn]] void ThrowConfig(const std::string& field, double value, const std::string& range) {
-  std::ostringstream msg;
-  msg << "PlannerConfig." << field << " = " << value << " is out of range " << range;
-  throw std::invalid_argument(msg.str());
-}
+constexpr std::string_view kConfig = "PlannerConfig";  // the struct Validate() names in its errors
 
 // A fixed set of simulation threads, each with its own SimData (made on that thread),
 // running one batch of jobs at a time. With one thread the jobs run on the caller's.
@@ -189,18 +184,18 @@ void Tally(const Evaluation& e, double threshold, LevelStats& s) {
 void PlannerConfig::Validate() const {
   decomposition.Validate();
   if (mode == Mode::kLevel && !(level >= 1 && level <= decomposition.leaves)) {
-    ThrowConfig("level", level,
+    math::ThrowOutOfRange(kConfig, "level", level,
                 "[1, leaves = " + std::to_string(decomposition.leaves) + "] for mode level=K");
   }
   if (!math::kQualityThresholdRange.Contains(threshold)) {
-    ThrowConfig("threshold", threshold, math::kQualityThresholdRange.ToString());
+    math::ThrowOutOfRange(kConfig, "threshold", threshold, math::kQualityThresholdRange.ToString());
   }
   candidates.Validate();
   distinct.Validate();
-  if (!math::kTopRange.Contains(top)) ThrowConfig("top", top, math::kTopRange.ToString());
+  if (!math::kTopRange.Contains(top)) math::ThrowOutOfRange(kConfig, "top", top, math::kTopRange.ToString());
   if (!math::kFrictionMuRange.Contains(simulation.mu))
-    ThrowConfig("simulation.mu", simulation.mu, math::kFrictionMuRange.ToString());
-  if (threads < 0) ThrowConfig("threads", threads, "[0, inf) (0 = all hardware threads)");
+    math::ThrowOutOfRange(kConfig, "simulation.mu", simulation.mu, math::kFrictionMuRange.ToString());
+  if (threads < 0) math::ThrowOutOfRange(kConfig, "threads", threads, "[0, inf) (0 = all hardware threads)");
 }
 
 std::string ModeString(Mode mode, int level) {
@@ -390,13 +385,7 @@ PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTre
   if (config.compute_volume) {
     pool.Run(out.grasps.size(), [&](sim::SimData&, std::size_t i) {
       Grasp& g = out.grasps[i];
-      quality::QualityRequest q;
-      q.mu = g.request.mu;
-      q.p_OCm = model.p_OCm();
-      q.max_radius = model.max_radius();
-      q.method = g.request.quality_method;
-      q.compute_volume = true;
-      g.volume = quality::EvaluateQuality(sim::QualityContacts(g.result.contacts), q).volume;
+      g.volume = sim::GraspQuality(model, g.result.contacts, g.request.mu, g.request.quality_method, true).volume;
       g.result.volume = g.volume;
     });
   }

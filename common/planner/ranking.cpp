@@ -1,4 +1,5 @@
 #include "planner/ranking.h"
+#include "math/errors.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,23 +14,19 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-[[noreturn]] void ThrowConfig(const std::string& field, double value, const std::string& range) {
-  std::ostringstream msg;
-  msg << "DistinctConfig." << field << " = " << value << " is out of range " << range;
-  throw std::invalid_argument(msg.str());
-}
+constexpr std::string_view kConfig = "DistinctConfig";  // the struct Validate() names in its errors
 
 }  // namespace
 
 void DistinctConfig::Validate() const {
   if (!(position_tolerance >= 0.0 && position_tolerance <= 1.0)) {
-    ThrowConfig("position_tolerance", position_tolerance, "[0, 1] m");
+    math::ThrowOutOfRange(kConfig, "position_tolerance", position_tolerance, "[0, 1] m");
   }
   if (!(angle_tolerance_deg >= 0.0 && angle_tolerance_deg <= 180.0)) {
-    ThrowConfig("angle_tolerance_deg", angle_tolerance_deg, "[0, 180] deg");
+    math::ThrowOutOfRange(kConfig, "angle_tolerance_deg", angle_tolerance_deg, "[0, 180] deg");
   }
   if (!(joint_tolerance_deg >= 0.0 && joint_tolerance_deg <= 360.0)) {
-    ThrowConfig("joint_tolerance_deg", joint_tolerance_deg, "[0, 360] deg");
+    math::ThrowOutOfRange(kConfig, "joint_tolerance_deg", joint_tolerance_deg, "[0, 360] deg");
   }
 }
 

@@ -7,6 +7,7 @@
 #include "math/ranges.h"
 #include "sim/scene.h"
 #include "sim/sim.h"
+#include "math/clock.h"
 
 namespace dtgrasp::sim {
 
@@ -34,6 +35,17 @@ std::string_view ToString(FingerStop stop) {
   return "unknown";
 }
 
+quality::QualityResult GraspQuality(const SimModel& model, const std::vector<Contact>& contacts, double mu,
+                                    quality::Method method, bool compute_volume) {
+  quality::QualityRequest q;
+  q.mu = mu;
+  q.p_OCm = model.p_OCm();
+  q.max_radius = model.max_radius();
+  q.method = method;
+  q.compute_volume = compute_volume;
+  return quality::EvaluateQuality(QualityContacts(contacts), q);
+}
+
 std::vector<quality::Contact> QualityContacts(const std::vector<Contact>& contacts) {
   std::vector<quality::Contact> out;
   out.reserve(contacts.size());
@@ -43,8 +55,8 @@ std::vector<quality::Contact> QualityContacts(const std::vector<Contact>& contac
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+using math::Clock;
+using math::Seconds;
 
 // The request with defaults filled in from the hand's config, validated.
 struct Settings {
@@ -214,13 +226,8 @@ class Simulation {
     timing_.contacts = Seconds(t2, t3);
 
     if (request_.compute_quality) {
-      quality::QualityRequest q;
-      q.mu = s_.mu;
-      q.p_OCm = model_.p_OCm();
-      q.max_radius = model_.max_radius();
-      q.compute_volume = request_.compute_volume;
-      q.method = request_.quality_method;
-      const quality::QualityResult qr = quality::EvaluateQuality(QualityContacts(r.contacts), q);
+      const quality::QualityResult qr =
+          GraspQuality(model_, r.contacts, s_.mu, request_.quality_method, request_.compute_volume);
       r.quality_computed = true;
       r.epsilon = qr.epsilon;
       r.volume = qr.volume;

@@ -225,6 +225,12 @@ EvalResult Evaluate(const SimModel& model, SimData& data, const EvalRequest& req
 /// The contacts as common/quality takes them (inward normals).
 std::vector<quality::Contact> QualityContacts(const std::vector<Contact>& contacts);
 
+/// ε (and the volume when asked) of these contacts on the model's object: torques about
+/// model.p_OCm() scaled by model.max_radius(), friction μ, the given method. The one place
+/// a grasp's quality request is built (Evaluate uses it; so does the planner for volumes).
+quality::QualityResult GraspQuality(const SimModel& model, const std::vector<Contact>& contacts, double mu,
+                                    quality::Method method, bool compute_volume);
+
 /// Deepest overlap (m) ODE reports between any link of the hand in this configuration
 /// and the object (0 when none overlaps): a check for tests and diagnosis.
 double MaxPenetration(const SimModel& model, SimData& data, const Eigen::Isometry3d& X_OH,

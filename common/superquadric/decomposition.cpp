@@ -17,6 +17,7 @@
 #include "geometry/sampling.h"
 #include "math/ranges.h"
 #include "superquadric/radial_distance.h"
+#include "math/errors.h"
 
 namespace dtgrasp::superquadric {
 
@@ -24,11 +25,7 @@ namespace {
 
 using Indices = std::vector<std::uint32_t>;
 
-[[noreturn]] void ThrowConfig(const std::string& field, double value, const std::string& range) {
-  std::ostringstream msg;
-  msg << "DecompositionConfig." << field << " = " << value << " is out of range " << range;
-  throw std::invalid_argument(msg.str());
-}
+constexpr std::string_view kConfig = "DecompositionConfig";  // the struct Validate() names in its errors
 
 [[noreturn]] void ThrowTree(const std::string& what) {
   throw std::invalid_argument("decomposition tree: " + what);
@@ -223,15 +220,15 @@ Indices Union(const Indices& a, const Indices& b) {
 }  // namespace
 
 void DecompositionConfig::Validate() const {
-  if (!math::kLeavesRange.Contains(leaves)) ThrowConfig("leaves", leaves, math::kLeavesRange.ToString());
-  if (!(neighbours >= 1 && neighbours <= 64)) ThrowConfig("neighbours", neighbours, "[1, 64]");
-  if (!(split_threshold > 0.0 && split_threshold < 1.0)) ThrowConfig("split_threshold", split_threshold, "(0, 1)");
-  if (min_part_points < 11) ThrowConfig("min_part_points", static_cast<double>(min_part_points), ">= 11");
-  if (max_fit_points < 11) ThrowConfig("max_fit_points", static_cast<double>(max_fit_points), ">= 11");
+  if (!math::kLeavesRange.Contains(leaves)) math::ThrowOutOfRange(kConfig, "leaves", leaves, math::kLeavesRange.ToString());
+  if (!(neighbours >= 1 && neighbours <= 64)) math::ThrowOutOfRange(kConfig, "neighbours", neighbours, "[1, 64]");
+  if (!(split_threshold > 0.0 && split_threshold < 1.0)) math::ThrowOutOfRange(kConfig, "split_threshold", split_threshold, "(0, 1)");
+  if (min_part_points < 11) math::ThrowOutOfRange(kConfig, "min_part_points", static_cast<double>(min_part_points), ">= 11");
+  if (max_fit_points < 11) math::ThrowOutOfRange(kConfig, "max_fit_points", static_cast<double>(max_fit_points), ">= 11");
   if (!(sample_points >= 100 && sample_points <= 1'000'000)) {
-    ThrowConfig("sample_points", static_cast<double>(sample_points), "[100, 1000000]");
+    math::ThrowOutOfRange(kConfig, "sample_points", static_cast<double>(sample_points), "[100, 1000000]");
   }
-  if (max_node_fit_points < 11) ThrowConfig("max_node_fit_points", static_cast<double>(max_node_fit_points), ">= 11");
+  if (max_node_fit_points < 11) math::ThrowOutOfRange(kConfig, "max_node_fit_points", static_cast<double>(max_node_fit_points), ">= 11");
   fit.Validate();
   node_fit.Validate();
 }

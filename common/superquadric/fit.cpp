@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "superquadric/radial_distance.h"
+#include "math/errors.h"
 
 namespace dtgrasp::superquadric {
 
@@ -26,11 +27,7 @@ using Matrix11 = Eigen::Matrix<double, kParams, kParams>;
 // in any direction before it counts as collinear or coplanar.
 constexpr double kMinRelativeSpread = 1e-7;
 
-[[noreturn]] void ThrowConfig(const std::string& field, double value, const std::string& range) {
-  std::ostringstream msg;
-  msg << "FitConfig." << field << " = " << value << " is out of range " << range;
-  throw std::invalid_argument(msg.str());
-}
+constexpr std::string_view kConfig = "FitConfig";  // the struct Validate() names in its errors
 
 // params ⊕ step: sizes, exponents and position add; the rotation turns about S's axes.
 internal::FitParams Apply(const internal::FitParams& p, const Vector11& step) {
@@ -52,15 +49,15 @@ internal::FitParams Apply(const internal::FitParams& p, const Vector11& step) {
 }  // namespace
 
 void FitConfig::Validate() const {
-  if (!(max_iterations >= 1 && max_iterations <= 10000)) ThrowConfig("max_iterations", max_iterations, "[1, 10000]");
+  if (!(max_iterations >= 1 && max_iterations <= 10000)) math::ThrowOutOfRange(kConfig, "max_iterations", max_iterations, "[1, 10000]");
   if (!(function_tolerance >= 0.0 && function_tolerance < 0.1)) {
-    ThrowConfig("function_tolerance", function_tolerance, "[0, 0.1)");
+    math::ThrowOutOfRange(kConfig, "function_tolerance", function_tolerance, "[0, 0.1)");
   }
-  if (!(rms_tolerance >= 0.0 && rms_tolerance < 0.1)) ThrowConfig("rms_tolerance", rms_tolerance, "[0, 0.1)");
-  if (!(step_tolerance >= 0.0 && step_tolerance < 0.1)) ThrowConfig("step_tolerance", step_tolerance, "[0, 0.1)");
-  if (!(initial_damping > 0.0 && initial_damping <= 1e3)) ThrowConfig("initial_damping", initial_damping, "(0, 1e3]");
+  if (!(rms_tolerance >= 0.0 && rms_tolerance < 0.1)) math::ThrowOutOfRange(kConfig, "rms_tolerance", rms_tolerance, "[0, 0.1)");
+  if (!(step_tolerance >= 0.0 && step_tolerance < 0.1)) math::ThrowOutOfRange(kConfig, "step_tolerance", step_tolerance, "[0, 0.1)");
+  if (!(initial_damping > 0.0 && initial_damping <= 1e3)) math::ThrowOutOfRange(kConfig, "initial_damping", initial_damping, "(0, 1e3]");
   if (!(screening_iterations >= 0 && screening_iterations <= max_iterations)) {
-    ThrowConfig("screening_iterations", screening_iterations, "[0, max_iterations]");
+    math::ThrowOutOfRange(kConfig, "screening_iterations", screening_iterations, "[0, max_iterations]");
   }
 }
 

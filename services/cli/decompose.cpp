@@ -12,6 +12,7 @@
 #include "archive/cache.h"
 #include "archive/tree.h"
 #include "commands.h"
+#include "palette.h"
 #include "shared_options.h"
 #include "geometry/mesh_io.h"
 #include "progress.h"
@@ -29,14 +30,6 @@ struct DecomposeOptions {
   bool no_cache = false;
   superquadric::DecompositionConfig config;
 };
-
-// Distinct colours for the parts of one level (RGBA in [0, 1]).
-Eigen::Vector4d PartColour(int i) {
-  static const double kPalette[][3] = {{0.90, 0.30, 0.25}, {0.25, 0.55, 0.90}, {0.30, 0.75, 0.35}, {0.95, 0.70, 0.20},
-                                       {0.60, 0.35, 0.80}, {0.20, 0.75, 0.75}, {0.85, 0.45, 0.65}, {0.55, 0.55, 0.55}};
-  const auto& c = kPalette[i % 8];
-  return {c[0], c[1], c[2], 1.0};
-}
 
 void PrintTree(const superquadric::DecompositionTree& tree, std::ostream& out) {
   out << "level  node  parent  points  a1 a2 a3 (m)                  e1     e2     error\n";
@@ -72,7 +65,7 @@ void WriteOutputs(const std::filesystem::path& dir, const geometry::TriangleMesh
     for (int id : parts) meshes.push_back(superquadric::MakeMesh(tree.nodes[id].superquadric));
     std::vector<geometry::SceneMesh> scene;
     for (std::size_t i = 0; i < parts.size(); ++i) {
-      scene.push_back({"node_" + std::to_string(parts[i]), &meshes[i], PartColour(static_cast<int>(i))});
+      scene.push_back({"node_" + std::to_string(parts[i]), &meshes[i], PaletteColour(i)});
     }
     geometry::SaveScene(scene, dir / ("level_" + std::to_string(level) + ".glb"));
   }

@@ -16,6 +16,7 @@
 #include "archive/plan.h"
 #include "archive/tree.h"
 #include "commands.h"
+#include "palette.h"
 #include "shared_options.h"
 #include "geometry/mesh_io.h"
 #include "hand/hand_mesh.h"
@@ -88,13 +89,6 @@ void PrintGrasps(const planner::PlanResult& result, std::ostream& out) {
   }
 }
 
-Eigen::Vector4d RankColour(std::size_t i) {
-  static const double kPalette[][3] = {{0.10, 0.60, 0.20}, {0.20, 0.45, 0.85}, {0.85, 0.55, 0.10}, {0.65, 0.25, 0.70},
-                                       {0.10, 0.65, 0.65}, {0.80, 0.25, 0.30}, {0.45, 0.45, 0.45}, {0.60, 0.60, 0.15}};
-  const auto& c = kPalette[i % 8];
-  return {c[0], c[1], c[2], 1.0};
-}
-
 void WriteScene(const std::filesystem::path& file, const sim::SimModel& model,
                 const superquadric::DecompositionTree& tree, const planner::PlanResult& result) {
   std::vector<geometry::TriangleMesh> meshes;
@@ -108,7 +102,7 @@ void WriteScene(const std::filesystem::path& file, const sim::SimModel& model,
   for (std::size_t i = 0; i < result.grasps.size(); ++i) {
     const planner::Grasp& g = result.grasps[i];
     meshes.push_back(hand::HandMesh(model.hand(), g.result.joint_values, g.result.X_OH));
-    names.emplace_back("grasp_" + std::to_string(i + 1) + "_eps_" + Fixed(g.epsilon, 3), RankColour(i));
+    names.emplace_back("grasp_" + std::to_string(i + 1) + "_eps_" + Fixed(g.epsilon, 3), PaletteColour(i));
   }
   std::vector<geometry::SceneMesh> scene;
   for (std::size_t i = 0; i < meshes.size(); ++i) scene.push_back({names[i].first, &meshes[i], names[i].second});
