@@ -201,6 +201,42 @@ void PreflightOff(const std::filesystem::path& path, const std::string& file) {
   }
 }
 
+// Refuses coordinates no grasp simulation can work at (kMaxCoordinate, kMinObjectSize),
+// naming the farthest vertex and suggesting a unit that would make sense of it.
+void CheckScale(const TriangleMesh& mesh, LengthUnit unit, const std::string& file) {
+  std::size_t worst = 0;
+  double largest = 0.0;
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const double m = mesh.vertices[i].cwiseAbs().maxCoeff();
+    if (m > largest) {
+      largest = m;
+      worst = i;
+    }
+  }
+  const std::string unit_name(ToString(unit));
+  if (largest > kMaxCoordinate) {
+    const Eigen::Vector3d& v = mesh.vertices[worst];
+    std::ostringstream msg;
+    msg << file << ": a vertex is at (" << v.x() << ", " << v.y() << ", " << v.z() << ") m (read in "
+        << unit_name << "): coordinates beyond " << kMaxCoordinate
+        << " m are an absurd scale for an object to grasp";
+    if (unit == LengthUnit::kMetre && largest * 1e-3 <= kMaxCoordinate) {
+      msg << " (if the file is in millimetres use --units mm)";
+    }
+    throw MeshError(msg.str());
+  }
+  const double size = mesh.Bounds().sizes().maxCoeff();
+  if (size < kMinObjectSize) {
+    std::ostringstream msg;
+    msg << file << ": the object is " << size << " m across (read in " << unit_name << "): below "
+        << kMinObjectSize << " m is an absurd scale for an object to grasp";
+    if (unit != LengthUnit::kMetre && size / MetresPer(unit) >= kMinObjectSize) {
+      msg << " (if the file is in metres use --units m)";
+    }
+    throw MeshError(msg.str());
+  }
+}
+
 }  // namespace
 
 LoadedMesh LoadMesh(const std::filesystem::path& path, const LoadOptions& options) {
@@ -265,6 +301,7 @@ LoadedMesh LoadMesh(const std::filesystem::path& path, const LoadOptions& option
     throw MeshError(file + ": no triangles left: all " + std::to_string(out.report.input_triangles) +
                     " are degenerate (zero area)");
   }
+  CheckScale(out.mesh, options.unit, file);
   return out;
 }
 

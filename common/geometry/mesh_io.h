@@ -18,6 +18,14 @@ std::string_view ToString(LengthUnit unit);
 /// Metres per one unit (e.g. 0.001 for kMillimetre).
 double MetresPer(LengthUnit unit);
 
+/// Scales dtgrasp refuses at load (after the unit conversion), m: no vertex coordinate may
+/// exceed kMaxCoordinate in magnitude (10 km: beyond it a metre-sized hand pose is lost in
+/// the float precision of the collision tests, and at 1e19 their products overflow), and
+/// the object's largest extent must be at least kMinObjectSize (1 µm: below it areas and
+/// the collision tests' products underflow).
+inline constexpr double kMaxCoordinate = 1e4;
+inline constexpr double kMinObjectSize = 1e-6;
+
 struct LoadOptions {
   LengthUnit unit = LengthUnit::kMetre;  ///< unit of the file's coordinates
   /// Vertices closer than this fraction of the bounding-box diagonal are welded
@@ -44,8 +52,10 @@ struct LoadedMesh {
 /// Loads every mesh of the file's scene into one TriangleMesh, node transforms applied,
 /// converted to metres, vertices welded, degenerate triangles dropped.
 /// Throws MeshError: missing file, unreadable or unsupported format, empty scene, no
-/// triangles, non-finite coordinates, index out of range, or a file the importer could
-/// only read by dropping geometry (e.g. an empty OBJ face). Thread-safe (imports are
+/// triangles, non-finite coordinates, an absurd scale (a coordinate beyond
+/// ±kMaxCoordinate or a largest extent below kMinObjectSize, in metres), index out of
+/// range, or a file the importer could only read by dropping geometry (e.g. an empty OBJ
+/// face). Thread-safe (imports are
 /// serialised: assimp reports problems through one global logger).
 LoadedMesh LoadMesh(const std::filesystem::path& path, const LoadOptions& options = {});
 

@@ -216,6 +216,37 @@ TEST(MeshIoTest, UnitsScaleAtTheEdge) {
   EXPECT_NEAR(in.mesh.Bounds().sizes().x(), 0.0254, 1e-9);
 }
 
+// A box at 1e30 m (or 1e-8 m) is no object to grasp, and the collision tests (OPCODE,
+// single precision) overflow or underflow on it: a hand pose inside it came out "missed".
+TEST(MeshIoTest, AbsurdScalesAreRefusedAtLoad) {
+  TempDir dir;
+  const auto write = [&](const std::string& name, double scale, const Eigen::Vector3d& at) {
+    const fs::path file = dir / name;
+    SaveMesh(testing::BoxMesh(at * scale, (at + Eigen::Vector3d(0.06, 0.09, 0.14)) * scale), file);
+    return file;
+  };
+  const fs::path huge = write("huge.ply", 1e30, Eigen::Vector3d(-0.03, -0.045, -0.07));
+  DTGRASP_EXPECT_THROWS_MESSAGE(LoadMesh(huge), MeshError, huge.string() + ": a vertex is at (");
+  DTGRASP_EXPECT_THROWS_MESSAGE(LoadMesh(huge), MeshError, "beyond 10000 m are an absurd scale");
+  DTGRASP_EXPECT_THROWS_MESSAGE(LoadMesh(huge, {LengthUnit::kMillimetre}), MeshError, "absurd scale");
+  // 140 km in metres, but 140 m in millimetres: the message says so, and the unit fixes it.
+  const fs::path in_mm = write("in_mm.ply", 1e6, Eigen::Vector3d(-0.03, -0.045, -0.07));
+  DTGRASP_EXPECT_THROWS_MESSAGE(LoadMesh(in_mm), MeshError, "use --units mm");
+  EXPECT_NEAR(LoadMesh(in_mm, {LengthUnit::kMillimetre}).mesh.Bounds().sizes().z(), 140.0, 1e-3);
+  // A small object far from the origin is as lost as a large one.
+  const fs::path far = write("far.ply", 1.0, Eigen::Vector3d(2e4, 0.0, 0.0));
+  DTGRASP_EXPECT_THROWS_MESSAGE(LoadMesh(far), MeshError, "absurd scale");
+  // Just inside the limit loads.
+  const fs::path edge = write("edge.ply", 1.0, Eigen::Vector3d(kMaxCoordinate - 1.0, 0.0, 0.0));
+  EXPECT_NO_THROW(LoadMesh(edge));
+  const fs::path tiny = write("tiny.ply", 1e-7, Eigen::Vector3d(-0.03, -0.045, -0.07));
+  DTGRASP_EXPECT_THROWS_MESSAGE(LoadMesh(tiny), MeshError, tiny.string() + ": the object is ");
+  DTGRASP_EXPECT_THROWS_MESSAGE(LoadMesh(tiny), MeshError, "below 1e-06 m is an absurd scale");
+  const fs::path micro = write("micro.ply", 1e-4, Eigen::Vector3d(-0.03, -0.045, -0.07));  // 14 µm in m
+  EXPECT_NO_THROW(LoadMesh(micro));
+  DTGRASP_EXPECT_THROWS_MESSAGE(LoadMesh(micro, {LengthUnit::kMillimetre}), MeshError, "use --units m");
+}
+
 TEST(MeshIoTest, SaveAndLoadRoundTripEveryExportFormat) {
   TempDir dir;
   const TriangleMesh box = testing::BoxMesh({0.01, 0.02, 0.03}, {0.05, 0.07, 0.13});
