@@ -86,6 +86,12 @@ class Parser {
       const Eigen::Vector3d normal(v[3], v[4], v[5]);
       const double length = normal.norm();
       if (!(length > 0.0) || !std::isfinite(length)) Fail("contact normal is zero");
+      if (std::abs(length - 1.0) > kUnitNormalTolerance) {
+        std::ostringstream msg;
+        msg << "contact normal (" << t[4] << ", " << t[5] << ", " << t[6] << ") has length " << length
+            << ", not 1: the format takes unit normals (lengths within " << kUnitNormalTolerance << " of 1)";
+        Fail(msg.str());
+      }
       file_.contacts.push_back({Eigen::Vector3d(v[0], v[1], v[2]), normal / length});
     } else {
       Fail("unknown statement " + Quoted(key) + " (expected center, max_radius or contact)");

@@ -10,10 +10,13 @@
 //   center 0 0 0                 # centre of mass p_OCm (also spelt "centre"); required, once
 //   max_radius 0.035             # torque scale r > 0: the largest centre-to-vertex
 //                                #   distance; required, once
-//   contact 0.035 0 0  -1 0 0    # point px py pz, then the normal nx ny nz pointing INTO
-//   contact -0.035 0 0  1 0 0    #   the object (the applied force); renormalised on read
+//   contact 0.035 0 0  -1 0 0    # point px py pz, then the unit normal nx ny nz pointing
+//   contact -0.035 0 0  1 0 0    #   INTO the object (the applied force)
 //
 // Contacts may come before or after center/max_radius. Zero contacts is legal (ε = 0).
+// A normal's length must be 1 within kUnitNormalTolerance (normals typed with a few
+// digits, e.g. 0.577 0.577 0.577, are renormalised); any other length is an error, not
+// silently normalised: it is a wrong file.
 
 #include <filesystem>
 #include <iosfwd>
@@ -26,6 +29,9 @@
 #include "quality/quality.h"
 
 namespace dtgrasp::quality {
+
+/// How far from 1 a contact normal's length may be, read as a unit normal.
+inline constexpr double kUnitNormalTolerance = 1e-3;
 
 /// A malformed contacts file. what() is "SOURCE:LINE: message" (or "SOURCE: message"
 /// for a missing statement), e.g. "grasp.txt:7: contact needs 6 numbers, got 5".
@@ -42,7 +48,7 @@ struct ContactsFile {
 
 /// Parses the format above. `source` names the input in error messages.
 /// Throws ContactsFileError: unknown keyword, wrong count of numbers, a token that is
-/// not a number, a non-finite value, a zero normal, max_radius ≤ 0, center or
+/// not a number, a non-finite value, a zero or non-unit normal, max_radius ≤ 0, center or
 /// max_radius given twice or missing.
 ContactsFile ParseContacts(std::istream& in, const std::string& source);
 

@@ -1,5 +1,6 @@
 // The plain-text contacts file: format, errors with line numbers, round trip.
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -24,14 +25,33 @@ TEST(ContactsFileTest, ReadsTheDocumentedFormat) {
       "contact 0.035 0 0  -1 0 0   # before the centre is fine\n"
       "centre 0.001 -0.002 0.003\n"
       "\tmax_radius 0.035\n"
-      "contact -0.035 0 0\t2 0 0\r\n"
+      "contact -0.035 0 0\t0.9995 0 0\r\n"
       "contact 0 0.035 0 0 -1 0\n");
   ASSERT_EQ(f.contacts.size(), 3u);
   EXPECT_EQ(f.p_OCm, Eigen::Vector3d(0.001, -0.002, 0.003));
   EXPECT_EQ(f.max_radius, 0.035);
   EXPECT_EQ(f.contacts[0].p_OC, Eigen::Vector3d(0.035, 0, 0));
-  EXPECT_EQ(f.contacts[1].nhat_OC_in, Eigen::Vector3d(1, 0, 0));  // renormalised
+  EXPECT_EQ(f.contacts[1].nhat_OC_in, Eigen::Vector3d(1, 0, 0));  // within the tolerance: renormalised
   EXPECT_EQ(f.contacts[2].nhat_OC_in, Eigen::Vector3d(0, -1, 0));
+}
+
+// The format takes unit normals: a normal of another length is a wrong file, not
+// something to normalise silently; normals typed with a few digits are fine.
+TEST(ContactsFileTest, NormalsMustBeUnitWithinTheTolerance) {
+  const std::string head = "center 0 0 0\nmax_radius 1\n";
+  DTGRASP_EXPECT_THROWS_MESSAGE(
+      Parse(head + "contact 1 2 3 2 0 0\n"), ContactsFileError,
+      "grasp.txt:3: contact normal (2, 0, 0) has length 2, not 1: the format takes unit "
+      "normals (lengths within 0.001 of 1)");
+  DTGRASP_EXPECT_THROWS_MESSAGE(Parse(head + "contact 1 2 3 0 0.5 0.5\n"), ContactsFileError,
+                                "grasp.txt:3: contact normal (0, 0.5, 0.5) has length 0.707107, not 1");
+  DTGRASP_EXPECT_THROWS_MESSAGE(Parse(head + "contact 1 2 3 0 0 1.0011\n"), ContactsFileError,
+                                "has length 1.0011");
+  const ContactsFile f = Parse(head + "contact 1 2 3 0.577 0.577 0.577\ncontact 1 2 3 0 0 -1.0009\n");
+  ASSERT_EQ(f.contacts.size(), 2u);
+  EXPECT_NEAR(f.contacts[0].nhat_OC_in.norm(), 1.0, 1e-15);
+  EXPECT_NEAR(f.contacts[0].nhat_OC_in.x(), 1.0 / std::sqrt(3.0), 1e-15);
+  EXPECT_NEAR(f.contacts[1].nhat_OC_in.z(), -1.0, 1e-15);
 }
 
 TEST(ContactsFileTest, ZeroContactsIsLegal) {
