@@ -1,9 +1,11 @@
 // dtgrasp evaluate MESH --pose x,y,z,qw,qx,qy,qz [--spread-deg 60] [--units mm] [--json]
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -24,7 +26,7 @@ struct EvaluateOptions {
   std::string mesh;
   std::string units = "m";
   std::vector<double> pose;
-  double spread_deg = std::nan("");
+  std::optional<double> spread_deg;  ///< unset: the hand's preset
   double mu = 1.0;
   std::string hand;
   bool volume = false;
@@ -60,6 +62,24 @@ Eigen::Isometry3d PoseFromList(const std::vector<double>& v) {
   q.normalize();
   X.linear() = q.toRotationMatrix();
   return X;
+}
+
+// --spread-deg in radians, checked in the degrees the user typed: not finite or outside
+// the hand's spread range is an error naming the value and the range in degrees.
+double SpreadFromDegrees(double deg, const hand::HandModel& hand) {
+  const double lo = hand.spread().lower * 180.0 / M_PI, hi = hand.spread().upper * 180.0 / M_PI;
+  if (!std::isfinite(deg)) {
+    throw std::invalid_argument("--spread-deg " + std::to_string(deg) + " is not a finite angle");
+  }
+  constexpr double kRoundingDeg = 1e-9;  // the range ends converted to degrees and back
+  if (!(deg >= lo - kRoundingDeg && deg <= hi + kRoundingDeg)) {
+    std::ostringstream msg;
+    msg << "--spread-deg " << deg << " is outside the " << hand.name() << " hand's spread range [" << lo
+        << ", " << hi << "] degrees";
+    throw std::invalid_argument(msg.str());
+  }
+  // Rounding must not take a range end in degrees outside the range in radians.
+  return std::clamp(deg * M_PI / 180.0, hand.spread().lower, hand.spread().upper);
 }
 
 std::string Vec(const Eigen::Vector3d& v) {
@@ -121,7 +141,7 @@ void RegisterEvaluate(CLI::App& app) {
     sim::SimData data(model);
     sim::EvalRequest request;
     request.X_OH = PoseFromList(opts->pose);
-    if (!std::isnan(opts->spread_deg)) request.spread = opts->spread_deg * M_PI / 180.0;
+    if (opts->spread_deg) request.spread = SpreadFromDegrees(*opts->spread_deg, model.hand());
     request.mu = opts->mu;
     request.compute_volume = opts->volume;
     const sim::EvalResult result = sim::Evaluate(model, data, request);

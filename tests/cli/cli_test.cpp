@@ -217,6 +217,54 @@ TEST(CliTest, PlanWritesRankedGraspsThatEvaluateReproduces) {
   EXPECT_EQ(RunCommand(kCli + " plan " + Quote((dir / "empty.obj").string())).exit_code, 1);
 }
 
+// No silent defaults: NaN was evaluate's "unset" marker, and an out-of-range spread was
+// reported in radians to a user who typed degrees.
+TEST(CliTest, EvaluateSpreadIsCheckedInDegrees) {
+  TempDir dir;
+  const fs::path mesh = dir / "cyl.stl";
+  ASSERT_EQ(RunCommand(kCli + " make-object cylinder -o " + Quote(mesh.string())).exit_code, 0);
+  const std::string cmd = kCli + " evaluate " + Quote(mesh.string()) +
+                          " --pose 0.15,0,0,0.70710678118654757,0,-0.70710678118654757,0";
+  for (const char* bad : {"nan", "inf"}) {
+    const auto r = RunCommand(cmd + " --spread-deg " + bad);
+    EXPECT_EQ(r.exit_code, 1) << bad << ": " << r.out;
+    EXPECT_NE(r.err.find("--spread-deg"), std::string::npos) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("is not a finite angle"), std::string::npos) << bad << ": " << r.err;
+  }
+  const auto wide = RunCommand(cmd + " --spread-deg 200");
+  EXPECT_EQ(wide.exit_code, 1) << wide.out;
+  EXPECT_EQ(wide.err,
+            "dtgrasp: error: --spread-deg 200 is outside the barrett_bh8 hand's spread range [0, 180] "
+            "degrees\n");
+  const auto edge = RunCommand(cmd + " --spread-deg 180 --json");
+  EXPECT_EQ(edge.exit_code, 0) << edge.err;
+  archive::GraspResult at_edge;
+  archive::FromJson(edge.out, &at_edge);
+  EXPECT_NEAR(at_edge.spread(), M_PI, 1e-15);
+  const auto preset = RunCommand(cmd + " --json");  // unset: the hand's preset
+  ASSERT_EQ(preset.exit_code, 0) << preset.err;
+  archive::GraspResult unset;
+  archive::FromJson(preset.out, &unset);
+  EXPECT_NEAR(unset.spread(), M_PI / 3.0, 1e-15);
+}
+
+TEST(CliTest, AbsurdScalesAndNonUnitNormalsAreRefused) {
+  TempDir dir;
+  geometry::TriangleMesh box = objects::MakeObject("box");
+  geometry::Transform(box, Eigen::Affine3d(Eigen::Scaling(1e30)));
+  const fs::path huge = dir / "huge.ply";
+  geometry::SaveMesh(box, huge);
+  // The hand starts inside this box; at 1e30 the ray parity test used to say "missed".
+  const auto r = RunCommand(kCli + " evaluate " + Quote(huge.string()) + " --pose 0,0,0,1,0,0,0");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.err.find("absurd scale"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  std::ofstream(dir / "contacts.txt") << "center 0 0 0\nmax_radius 0.05\ncontact 0.05 0 0 -2 0 0\n";
+  const auto q = RunCommand(kCli + " quality " + Quote((dir / "contacts.txt").string()));
+  EXPECT_EQ(q.exit_code, 1) << q.out;
+  EXPECT_NE(q.err.find(":3: contact normal (-2, 0, 0) has length 2, not 1"), std::string::npos) << q.err;
+}
+
 TEST(CliTest, InspectWarnsWhenAMillimetreFileIsReadAsMetres) {
   TempDir dir;
   geometry::TriangleMesh mug = objects::MakeObject("mug");
