@@ -102,4 +102,23 @@ void ReadBinary(const std::filesystem::path& path, google::protobuf::Message* me
   }
 }
 
+std::optional<std::string> MakeWritableDirectory(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return Quoted(dir) + ": cannot create the directory: " + ec.message();
+  if (!std::filesystem::is_directory(dir, ec)) return Quoted(dir) + ": not a directory";
+  // pid in the name: two processes probing the same directory do not share the file.
+  const std::filesystem::path probe = dir / (".dtgrasp-write-probe." + std::to_string(::getpid()));
+  std::string reason;
+  {
+    std::ofstream out(probe, std::ios::binary | std::ios::trunc);
+    if (out) out << 'x';
+    if (out) out.close();
+    if (!out) reason = ErrnoText();
+  }
+  std::filesystem::remove(probe, ec);
+  if (!reason.empty()) return Quoted(dir) + ": cannot create files in it: " + reason;
+  return std::nullopt;
+}
+
 }  // namespace dtgrasp::archive

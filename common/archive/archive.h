@@ -4,6 +4,7 @@
 // Works for any generated message; include "archive.pb.h" for dtgrasp's own.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -40,5 +41,12 @@ void WriteBinary(const std::filesystem::path& path, const google::protobuf::Mess
 /// Throws std::runtime_error naming the file if it cannot be opened or read, or does
 /// not parse as the message's type.
 void ReadBinary(const std::filesystem::path& path, google::protobuf::Message* message);
+
+/// Creates `dir` (and its parents) when missing and checks that files can be created in
+/// it, by writing and removing a probe file: so that a command finds an unwritable output
+/// directory before the work, not after. Returns what is wrong ("'DIR': cannot create the
+/// directory: Not a directory", "'DIR': cannot create files in it: Permission denied"),
+/// nothing when the directory is ready.
+std::optional<std::string> MakeWritableDirectory(const std::filesystem::path& dir);
 
 }  // namespace dtgrasp::archive

@@ -75,6 +75,8 @@ bool Cache::Load(std::string_view kind, std::string_view key, google::protobuf::
   }
 }
 
+std::optional<std::string> Cache::WriteProblem() const { return MakeWritableDirectory(dir_); }
+
 void Cache::Store(std::string_view kind, std::string_view key, const google::protobuf::Message& message) const {
   const auto path = PathOf(kind, key);
   std::error_code ec;

@@ -48,6 +48,9 @@ class Cache {
   void Store(std::string_view kind, std::string_view key, const google::protobuf::Message& message) const;
   std::filesystem::path PathOf(std::string_view kind, std::string_view key) const;
   const std::filesystem::path& dir() const { return dir_; }
+  /// Creates the cache directory when missing; returns why entries cannot be stored in
+  /// it (MakeWritableDirectory), nothing when they can.
+  std::optional<std::string> WriteProblem() const;
 
  private:
   std::filesystem::path dir_;

@@ -198,7 +198,13 @@ CachedDecomposition DecomposeCached(const geometry::TriangleMesh& mesh, const su
     }
   }
   out.tree = superquadric::DecomposeMesh(mesh, config);
-  if (cache != nullptr) cache->Store("decomposition", out.key, ToProto(out.tree, MeshHash(mesh), config));
+  if (cache != nullptr) {
+    try {
+      cache->Store("decomposition", out.key, ToProto(out.tree, MeshHash(mesh), config));
+    } catch (const std::runtime_error& e) {  // Store's "cannot write" / "cannot create"
+      out.store_error = e.what();
+    }
+  }
   return out;
 }
 

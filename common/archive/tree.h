@@ -29,10 +29,15 @@ struct CachedDecomposition {
   superquadric::DecompositionTree tree;
   std::string key;        ///< DecompositionKey
   bool from_cache = false;
+  /// Why the decomposition could not be stored in the cache (e.g. "cannot write
+  /// '<file>': No space left on device"); empty when it was, or when nothing was to store.
+  std::string store_error;
 };
 
 /// The mesh's decomposition from `cache` when present (and valid), else decomposed and
-/// stored there. `cache` may be null (no caching). Throws as superquadric::DecomposeMesh.
+/// stored there. `cache` may be null (no caching). A cache that cannot be written is not
+/// an error: the tree is returned with store_error set. Throws as
+/// superquadric::DecomposeMesh.
 CachedDecomposition DecomposeCached(const geometry::TriangleMesh& mesh, const superquadric::DecompositionConfig& config,
                                     const Cache* cache);
 

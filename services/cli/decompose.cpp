@@ -100,6 +100,7 @@ void RegisterDecompose(CLI::App& app) {
   cmd->add_flag("--no-cache", opts->no_cache, "Neither read nor write the cache");
   cmd->callback([opts]() {
     opts->config.Validate();
+    PrepareOutputDir(opts->output);
     geometry::LoadOptions load;
     load.unit = geometry::ParseLengthUnit(opts->units);
     const geometry::LoadedMesh loaded = geometry::LoadMesh(opts->mesh, load);
@@ -110,6 +111,7 @@ void RegisterDecompose(CLI::App& app) {
                     " leaves");
     const archive::CachedDecomposition result = archive::DecomposeCached(loaded.mesh, opts->config, cache.get());
     progress.Finish();
+    WarnIfNotStored(result);
 
     const auto& tree = result.tree;
     std::cout << opts->mesh << ": " << tree.points.size() << " points, " << tree.nodes.size() << " nodes ("

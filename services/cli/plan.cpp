@@ -138,6 +138,7 @@ void RegisterPlan(CLI::App& app) {
     auto& config = opts->config;
     std::tie(config.mode, config.level) = planner::ParseMode(opts->mode);
     config.Validate();
+    PrepareOutputDir(opts->output);
     geometry::LoadOptions load;
     load.unit = geometry::ParseLengthUnit(opts->units);
     geometry::LoadedMesh loaded = geometry::LoadMesh(opts->mesh, load);
@@ -148,6 +149,7 @@ void RegisterPlan(CLI::App& app) {
     progress.Update("decomposing");
     const archive::CachedDecomposition decomposition =
         archive::DecomposeCached(loaded.mesh, config.decomposition, cache.get());
+    WarnIfNotStored(decomposition);
     const std::string input_hash = archive::MeshHash(loaded.mesh);
     const sim::SimModel model(hand, std::move(loaded.mesh));
     const double start = progress.Seconds();
@@ -167,7 +169,6 @@ void RegisterPlan(CLI::App& app) {
     PrintGrasps(result, std::cout);
     if (!opts->output.empty()) {
       const std::filesystem::path dir = opts->output;
-      std::filesystem::create_directories(dir);
       const archive::GraspPlan plan = archive::ToProto(model, decomposition.tree, config, result, input_hash, opts->mesh);
       std::ofstream json(dir / "grasps.json");
       json << archive::ToJson(plan);

@@ -1,14 +1,22 @@
 #pragma once
-// What several subcommands load the same way: the hand and the decomposition cache.
+// What several subcommands do the same way: load the hand, open the decomposition cache,
+// prepare the output directory, warn.
 
 #include <filesystem>
+#include <iostream>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
+#include "archive/archive.h"
 #include "archive/cache.h"
+#include "archive/tree.h"
 #include "hand/hand_model.h"
 
 namespace dtgrasp::cli {
+
+/// One line on stderr, "dtgrasp: warning: ...": the command goes on.
+inline void Warn(const std::string& message) { std::cerr << "dtgrasp: warning: " << message << "\n"; }
 
 /// The hand from --hand FILE, or the Barrett hand when FILE is empty.
 inline std::shared_ptr<const hand::HandModel> LoadHand(const std::string& file) {
@@ -16,10 +24,31 @@ inline std::shared_ptr<const hand::HandModel> LoadHand(const std::string& file) 
       hand::HandModel::Load(file.empty() ? hand::HandConfigPath("barrett") : std::filesystem::path(file)));
 }
 
-/// The cache in --cache DIR (or the default directory); none with --no-cache.
+/// The cache in --cache DIR (or the default directory); none with --no-cache. A cache
+/// directory that cannot be written is no reason to fail: warn and go on without it.
 inline std::unique_ptr<archive::Cache> OpenCache(const std::string& dir, bool no_cache) {
   if (no_cache) return nullptr;
-  return std::make_unique<archive::Cache>(dir.empty() ? archive::DefaultCacheDir() : std::filesystem::path(dir));
+  auto cache =
+      std::make_unique<archive::Cache>(dir.empty() ? archive::DefaultCacheDir() : std::filesystem::path(dir));
+  if (const auto problem = cache->WriteProblem()) {
+    Warn("decomposition cache " + *problem + "; going on without the cache");
+    return nullptr;
+  }
+  return cache;
+}
+
+/// Warns when the decomposition could not be stored in the cache (the result stands).
+inline void WarnIfNotStored(const archive::CachedDecomposition& decomposition) {
+  if (!decomposition.store_error.empty()) {
+    Warn("the decomposition was not cached: " + decomposition.store_error);
+  }
+}
+
+/// Creates the -o directory (when given) and checks that it can be written, before any
+/// work. Throws std::runtime_error naming the directory.
+inline void PrepareOutputDir(const std::string& dir) {
+  if (dir.empty()) return;
+  if (const auto problem = archive::MakeWritableDirectory(dir)) throw std::runtime_error("-o " + *problem);
 }
 
 }  // namespace dtgrasp::cli

@@ -190,5 +190,22 @@ TEST_F(ArchiveTest, WriteBinaryIntoAMissingDirectoryNamesTheFile) {
   }
 }
 
+TEST_F(ArchiveTest, MakeWritableDirectoryCreatesOrSaysWhyNot) {
+  const std::filesystem::path nested = dir_ / "a" / "b";
+  EXPECT_FALSE(MakeWritableDirectory(nested).has_value());
+  EXPECT_TRUE(std::filesystem::is_directory(nested));
+  EXPECT_TRUE(std::filesystem::is_empty(nested));           // the probe file is gone
+  EXPECT_FALSE(MakeWritableDirectory(nested).has_value());  // existing is fine
+  std::ofstream(dir_ / "file") << "x";
+  const auto under_file = MakeWritableDirectory(dir_ / "file" / "out");
+  ASSERT_TRUE(under_file.has_value());
+  EXPECT_NE(under_file->find("'" + (dir_ / "file" / "out").string() + "': cannot create the directory: "),
+            std::string::npos)
+      << *under_file;
+  const auto is_file = MakeWritableDirectory(dir_ / "file");
+  ASSERT_TRUE(is_file.has_value());
+  EXPECT_NE(is_file->find((dir_ / "file").string()), std::string::npos) << *is_file;
+}
+
 }  // namespace
 }  // namespace dtgrasp::archive

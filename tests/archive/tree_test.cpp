@@ -1,6 +1,7 @@
 #include "archive/tree.h"
 
 #include <cmath>
+#include <fstream>
 
 #include <gtest/gtest.h>
 
@@ -109,6 +110,28 @@ TEST(TreeArchiveTest, CacheHitGivesTheSameTreeAndParametersChangeTheKey) {
   config.leaves = 5;
   EXPECT_NE(DecompositionKey(mesh, config), first.key);
   EXPECT_FALSE(DecomposeCached(mesh, config, nullptr).from_cache);
+}
+
+// An unwritable cache used to fail the command after the decomposition was done: the
+// tree is the result, the cache only a convenience.
+TEST(TreeArchiveTest, ACacheThatCannotBeWrittenStillGivesTheTree) {
+  testing::TempDir dir;
+  std::ofstream(dir / "file") << "not a directory";
+  const Cache cache(dir / "file" / "cache");  // even root cannot create a directory under a file
+  ASSERT_TRUE(cache.WriteProblem().has_value());
+  EXPECT_NE(cache.WriteProblem()->find("cannot create the directory"), std::string::npos)
+      << *cache.WriteProblem();
+  const geometry::TriangleMesh mesh = objects::MakeObject("mug");
+  CachedDecomposition result;
+  ASSERT_NO_THROW(result = DecomposeCached(mesh, SmallConfig(), &cache));
+  EXPECT_FALSE(result.from_cache);
+  EXPECT_EQ(result.tree.leaves, SmallConfig().leaves);
+  EXPECT_NE(result.store_error.find((dir / "file" / "cache").string()), std::string::npos)
+      << result.store_error;
+  // A writable cache stores it and says nothing.
+  const Cache good(dir / "good");
+  EXPECT_FALSE(good.WriteProblem().has_value());
+  EXPECT_TRUE(DecomposeCached(mesh, SmallConfig(), &good).store_error.empty());
 }
 
 }  // namespace

@@ -217,6 +217,40 @@ TEST(CliTest, PlanWritesRankedGraspsThatEvaluateReproduces) {
   EXPECT_EQ(RunCommand(kCli + " plan " + Quote((dir / "empty.obj").string())).exit_code, 1);
 }
 
+// An unwritable -o directory was found only after the work; an unwritable cache made
+// plan exit 1 after the decomposition.
+TEST(CliTest, UnwritableOutputFailsFirstAndUnwritableCacheOnlyWarns) {
+  TempDir dir;
+  const fs::path mesh = dir / "sphere.stl", file = dir / "file";
+  ASSERT_EQ(RunCommand(kCli + " make-object sphere -o " + Quote(mesh.string())).exit_code, 0);
+  std::ofstream(file) << "a file, not a directory";
+  for (const char* sub : {"plan", "decompose"}) {
+    const std::string cmd = kCli + " " + sub + " " + Quote(mesh.string()) + " --leaves 2 --points 500";
+    // -o under a regular file: not even root can create it.
+    const auto bad_out = RunCommand(cmd + " --no-cache -o " + Quote((file / "out").string()));
+    EXPECT_EQ(bad_out.exit_code, 1) << sub << ": " << bad_out.err;
+    EXPECT_EQ(Lines(bad_out.err), 1u) << sub << ": " << bad_out.err;
+    EXPECT_NE(
+        bad_out.err.find("dtgrasp: error: -o '" + (file / "out").string() + "': cannot create the directory"),
+        std::string::npos)
+        << sub << ": " << bad_out.err;
+    EXPECT_TRUE(bad_out.out.empty()) << sub << ": the work was done first:\n" << bad_out.out;
+
+    const auto bad_cache = RunCommand(cmd + " --cache " + Quote((file / "cache").string()) + " -o " +
+                                      Quote((dir / (std::string(sub) + "_out")).string()));
+    EXPECT_EQ(bad_cache.exit_code, 0) << sub << ": " << bad_cache.err;
+    EXPECT_EQ(bad_cache.err.rfind("dtgrasp: warning: decomposition cache '" + (file / "cache").string() +
+                                      "': cannot create the directory",
+                                  0),
+              0u)
+        << sub << ": " << bad_cache.err;
+    EXPECT_NE(bad_cache.err.find("going on without the cache"), std::string::npos)
+        << sub << ": " << bad_cache.err;
+    EXPECT_EQ(Lines(bad_cache.err), 1u) << sub << ": " << bad_cache.err;
+    EXPECT_NE(bad_cache.out.find("wrote"), std::string::npos) << sub << ": " << bad_cache.out;
+  }
+}
+
 // No silent defaults: NaN was evaluate's "unset" marker, and an out-of-range spread was
 // reported in radians to a user who typed degrees.
 TEST(CliTest, EvaluateSpreadIsCheckedInDegrees) {
