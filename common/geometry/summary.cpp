@@ -2,6 +2,7 @@
 
 #include <iomanip>
 #include <sstream>
+#include <utility>
 
 namespace dtgrasp::geometry {
 
@@ -15,6 +16,24 @@ std::string Metres(double v) {
 
 }  // namespace
 
+std::optional<std::string> SizeWarning(double largest, LengthUnit unit) {
+  std::ostringstream w;
+  if (largest > kPlausibleMaxSize) {
+    w << "the object is " << Metres(largest) << " across, too large for a hand";
+    if (unit == LengthUnit::kMetre) {
+      w << "; if the file is in millimetres use --units mm (it would be " << Metres(largest * 1e-3)
+        << "), in centimetres --units cm";
+    }
+    return w.str();
+  }
+  if (largest < kPlausibleMinSize) {
+    w << "the object is only " << Metres(largest) << " across, too small for a hand";
+    if (unit != LengthUnit::kMetre) w << "; if the file is in metres use --units m";
+    return w.str();
+  }
+  return std::nullopt;
+}
+
 MeshSummary Summarize(const LoadedMesh& loaded, const std::string& source, LengthUnit unit) {
   MeshSummary s;
   s.source = source;
@@ -26,21 +45,7 @@ MeshSummary Summarize(const LoadedMesh& loaded, const std::string& source, Lengt
   s.mass = ComputeMassProperties(loaded.mesh, s.topology);
   s.load = loaded.report;
 
-  const double largest = s.bounds.sizes().maxCoeff();
-  if (largest > kPlausibleMaxSize) {
-    std::ostringstream w;
-    w << "the object is " << Metres(largest) << " across, too large for a hand";
-    if (unit == LengthUnit::kMetre) {
-      w << "; if the file is in millimetres use --units mm (it would be " << Metres(largest * 1e-3)
-        << "), in centimetres --units cm";
-    }
-    s.warnings.push_back(w.str());
-  } else if (largest < kPlausibleMinSize) {
-    std::ostringstream w;
-    w << "the object is only " << Metres(largest) << " across, too small for a hand";
-    if (unit != LengthUnit::kMetre) w << "; if the file is in metres use --units m";
-    s.warnings.push_back(w.str());
-  }
+  if (auto w = SizeWarning(s.bounds.sizes().maxCoeff(), unit)) s.warnings.push_back(std::move(*w));
   if (!s.topology.Watertight()) {
     std::ostringstream w;
     w << "the mesh is not closed (" << s.topology.boundary_edges << " boundary edges, "

@@ -1,6 +1,7 @@
 #pragma once
 // What `dtgrasp inspect` reports about a mesh, and the warnings a user should see.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,11 @@ struct MeshSummary {
 inline constexpr double kPlausibleMaxSize = 0.6;
 /// Smallest largest-extent (metres) worth grasping with a hand; below it inspect warns.
 inline constexpr double kPlausibleMinSize = 0.005;
+
+/// The warning inspect (and plan) give for an object whose largest extent (m) is outside
+/// [kPlausibleMinSize, kPlausibleMaxSize], with the --units that would fix a file read
+/// in the wrong unit; nothing for a plausible size.
+std::optional<std::string> SizeWarning(double largest_extent, LengthUnit unit);
 
 /// Computes topology, mass properties and warnings (implausible size for a hand, open or
 /// inconsistently oriented mesh, several components, inverted winding, dropped triangles).

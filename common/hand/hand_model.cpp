@@ -47,6 +47,43 @@ bool HandModel::CollisionEnabled(int link_a, int link_b) const {
   return collision_enabled_[static_cast<std::size_t>(link_a) * links_.size() + static_cast<std::size_t>(link_b)] != 0;
 }
 
+Eigen::AlignedBox3d HandBounds(const HandModel& hand, const std::vector<double>& joint_values) {
+  std::vector<Eigen::Isometry3d> X_HL;
+  hand.ForwardKinematics(joint_values, X_HL);
+  Eigen::AlignedBox3d box;
+  for (std::size_t l = 0; l < hand.links().size(); ++l) {
+    for (const Shape& shape : hand.links()[l].shapes) {
+      const Eigen::Isometry3d X_HG = X_HL[l] * shape.X_LG;
+      const Eigen::Matrix3d R = X_HG.linear();
+      // Half extent along each axis of H of the shape turned by R.
+      Eigen::Vector3d half = Eigen::Vector3d::Zero();
+      switch (shape.type) {
+        case ShapeType::kBox:
+          half = R.cwiseAbs() * (0.5 * shape.size);
+          break;
+        case ShapeType::kCylinder:
+          for (int i = 0; i < 3; ++i) {
+            const double c = std::abs(R(i, 2));  // cosine between axis i of H and the cylinder's axis
+            half[i] = 0.5 * shape.length * c + shape.radius * std::sqrt(std::max(0.0, 1.0 - c * c));
+          }
+          break;
+        case ShapeType::kSphere:
+          half.setConstant(shape.radius);
+          break;
+      }
+      box.extend(X_HG.translation() - half);
+      box.extend(X_HG.translation() + half);
+    }
+  }
+  return box;
+}
+
+double HandSpan(const HandModel& hand) {
+  const HandState open = hand.MakeState(hand.settings().spread_preset);
+  const Eigen::AlignedBox3d box = HandBounds(hand, open.joint_values);
+  return box.isEmpty() ? 0.0 : box.sizes().maxCoeff();
+}
+
 HandState HandModel::MakeState(double spread) const {
   if (!std::isfinite(spread) || spread < spread_.lower || spread > spread_.upper) {
     std::ostringstream msg;

@@ -166,6 +166,16 @@ class HandModel {
   friend class HandLoader;
 };
 
+/// Axis-aligned bounds, in H, of the hand's collision shapes at `joint_values` (size
+/// joints(), rad); exact for boxes, cylinders and spheres. Throws std::invalid_argument
+/// for the wrong number of joint values.
+Eigen::AlignedBox3d HandBounds(const HandModel& hand, const std::vector<double>& joint_values);
+
+/// The hand's size, m: the largest extent of HandBounds in the preshape (fingers open at
+/// their lower bounds, spread at the preset). What an object's size is compared with to
+/// tell a file read in the wrong unit (Barrett: 0.35 m, the fingers stretched out).
+double HandSpan(const HandModel& hand);
+
 /// The folder holding the hand descriptions (hands/<name>/<name>.yaml): the environment
 /// variable DTGRASP_HANDS_DIR if set, else the source tree's hands/.
 std::filesystem::path HandsDir();

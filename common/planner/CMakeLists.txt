@@ -4,6 +4,7 @@ add_library(dtgrasp_planner
   candidates.cpp
   ranking.cpp
   planner.cpp
+  scale.cpp
 )
 add_library(dtgrasp::planner ALIAS dtgrasp_planner)
 target_include_directories(dtgrasp_planner PUBLIC ${PROJECT_SOURCE_DIR}/common)

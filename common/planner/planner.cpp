@@ -175,6 +175,17 @@ void AddTo(const LevelStats& s, PlanStats& total) {
   total.best_epsilon = std::max(total.best_epsilon, s.best_epsilon);
 }
 
+std::string CandidateLimitMessage(const LevelStats& level, const PlannerConfig& config) {
+  std::ostringstream msg;
+  msg << "level " << level.level << " (node" << (level.nodes.size() == 1 ? "" : "s");
+  for (int n : level.nodes) msg << " " << n;
+  msg << ") has " << level.generated << " candidates, more than the cap of " << config.max_candidates
+      << " (PlannerConfig.max_candidates) at approach points " << config.candidates.spacing
+      << " m apart: is the object far larger than the hand (a file in the wrong unit)? Raise the spacing or "
+         "the cap to plan on it anyway";
+  return msg.str();
+}
+
 }  // namespace
 
 void PlannerConfig::Validate() const {
@@ -294,6 +305,9 @@ PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTre
     std::sort(level.nodes.begin(), level.nodes.end());
     std::vector<Candidate> candidates = NodeCandidates(tree, level.nodes, settings, config.candidates);
     level.generated = candidates.size();
+    if (config.max_candidates > 0 && candidates.size() > config.max_candidates) {
+      throw CandidateLimitError(CandidateLimitMessage(level, config));
+    }
     std::size_t count = candidates.size();
     bool budget_spent = false;  // the budget ends with this round
     if (config.max_simulations > 0) {

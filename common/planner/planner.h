@@ -21,6 +21,7 @@
 #include <cstddef>
 #include <functional>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -63,9 +64,14 @@ struct PlannerConfig {
   /// Simulation threads, >= 0; 0 = std::thread::hardware_concurrency(). The result does
   /// not depend on it.
   int threads = 0;
-  /// Stop after this many simulations (the first ones in planning order), 0 = no limit.
-  /// For benchmarks at an equal simulation budget.
+  /// The simulation budget: stop after this many simulations in total (the first ones in
+  /// planning order), 0 = no limit. PlanStats::budget_reached says when it cut the plan.
   std::size_t max_simulations = 0;
+  /// Most candidates one round (one level; mode level=K: its K parts) may have, 0 = no
+  /// cap. A round over it is refused before any of it is simulated: that many means an
+  /// object far larger than the hand (a file in the wrong unit) or a spacing far too
+  /// fine. 100 000 is ample: a 0.42 x 0.63 x 0.98 m box has 5 000 at level 1 (25.4 mm).
+  std::size_t max_candidates = 100000;
 
   /// Throws std::invalid_argument naming the first field out of range, e.g.
   /// "PlannerConfig.threshold = -1 is out of range [0, inf)"; the nested configs name
@@ -164,6 +170,13 @@ struct PlanProgress {
 /// An exception thrown from it aborts the plan and is rethrown by Plan.
 using ProgressCallback = std::function<void(const PlanProgress&)>;
 
+/// A planning round has more candidates than PlannerConfig::max_candidates. what() names
+/// the level, the count, the cap and the spacing.
+class CandidateLimitError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// The simulation request of a candidate: config.simulation with the candidate's X_OH and
 /// spread, no volume.
 sim::EvalRequest MakeRequest(const Candidate& candidate, const PlannerConfig& config);
@@ -181,7 +194,8 @@ std::vector<std::size_t> Rank(const std::vector<Evaluation>& evaluations);
 /// object, in O). No stable grasp is an outcome (empty or unstable `grasps`), not an error.
 /// Throws std::invalid_argument for a bad config (Validate), a tree whose leaves differ
 /// from config.decomposition.leaves or that fails DecompositionTree::Validate, or a level
-/// outside [1, n]; rethrows what a simulation or the callback threw.
+/// outside [1, n]; CandidateLimitError for a round over config.max_candidates; rethrows
+/// what a simulation or the callback threw.
 PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTree& tree,
                 const PlannerConfig& config, const ProgressCallback& progress = {});
 

@@ -1,5 +1,5 @@
 // dtgrasp plan MESH [--units mm] [--leaves 6] [--mode greedy|full|level=K] [--threshold 0.1]
-//              [--top 10] [--threads N] [-o DIR]
+//              [--top 10] [--threads N] [--budget N] [--max-candidates N] [--force] [-o DIR]
 
 #include <cmath>
 #include <cstdio>
@@ -8,6 +8,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -18,9 +19,11 @@
 #include "commands.h"
 #include "shared_options.h"
 #include "geometry/mesh_io.h"
+#include "geometry/summary.h"
 #include "hand/hand_mesh.h"
 #include "hand/hand_model.h"
 #include "planner/planner.h"
+#include "planner/scale.h"
 #include "progress.h"
 #include "sim/sim.h"
 #include "superquadric/superquadric.h"
@@ -37,6 +40,7 @@ struct PlanOptions {
   std::string cache_dir;
   std::string hand;
   bool no_cache = false;
+  bool force = false;
   planner::PlannerConfig config;
 };
 
@@ -46,7 +50,7 @@ std::string Fixed(double v, int digits) {
   return s.str();
 }
 
-void PrintGrasps(const planner::PlanResult& result, std::ostream& out) {
+void PrintGrasps(const planner::PlanResult& result, const planner::PlannerConfig& config, std::ostream& out) {
   const auto& s = result.stats;
   out << "simulated " << s.simulated << " of " << s.generated << " candidates on " << s.levels.size()
       << (s.levels.size() == 1 ? " level" : " levels") << " in " << Fixed(s.seconds, 2) << " s (" << s.threads
@@ -57,6 +61,20 @@ void PrintGrasps(const planner::PlanResult& result, std::ostream& out) {
     out << "  level " << l.level << ": nodes";
     for (int n : l.nodes) out << " " << n;
     out << ", " << l.simulated << " simulated, " << l.stable << " stable, best ε " << Fixed(l.best_epsilon, 4) << "\n";
+  }
+  if (s.budget_reached) {
+    // The budget cut the last round planned short or ended where later rounds were due.
+    const std::size_t rounds =
+        config.mode == planner::Mode::kLevel ? 1 : static_cast<std::size_t>(config.decomposition.leaves);
+    out << "simulation budget of " << config.max_simulations << " reached (--budget): "
+        << s.generated - s.simulated << " candidates of level " << s.levels.back().level
+        << " not simulated";
+    if (s.levels.size() < rounds) {
+      out << ", level" << (s.levels.size() + 1 == rounds ? " " : "s ") << s.levels.size() + 1;
+      if (s.levels.size() + 1 < rounds) out << "-" << rounds;
+      out << " not planned";
+    }
+    out << "\n";
   }
   out << s.distinct << " distinct force-closure grasps, " << s.distinct_stable << " of them stable\n";
   if (result.grasps.empty()) {
@@ -103,6 +121,21 @@ void WriteScene(const std::filesystem::path& file, const sim::SimModel& model,
   geometry::SaveScene(scene, file);
 }
 
+// Warns as inspect does about an implausible size, and refuses an object far outside
+// the hand's scale (a file in the wrong unit) unless --force.
+void CheckScale(const std::string& file, const geometry::TriangleMesh& mesh, geometry::LengthUnit unit,
+                const hand::HandModel& hand, bool force) {
+  const Eigen::AlignedBox3d bounds = mesh.Bounds();
+  const std::optional<std::string> warning = geometry::SizeWarning(bounds.sizes().maxCoeff(), unit);
+  const planner::ObjectScale scale = planner::CompareScale(bounds, hand);
+  if (scale.far_outside && !force) {
+    const std::string what = warning ? *warning + "; it is " + scale.relation : scale.message;
+    throw std::runtime_error(file + ": " + what + ": plan refuses it (--force plans anyway)");
+  }
+  if (warning) Warn(*warning);
+  if (scale.far_outside) Warn("it is " + scale.relation + "; planning anyway (--force)");
+}
+
 }  // namespace
 
 void RegisterPlan(CLI::App& app) {
@@ -122,6 +155,16 @@ void RegisterPlan(CLI::App& app) {
   cmd->add_option("--top", c.top, "Distinct grasps to report")->default_val(10);
   cmd->add_option("--threads", c.threads, "Simulation threads (0: one per core); results do not depend on it")
       ->default_val(0);
+  cmd->add_option("--budget", c.max_simulations,
+                  "Stop after this many simulations in all (the first in planning order); 0: no limit")
+      ->default_val(0);
+  cmd->add_option("--max-candidates", c.max_candidates,
+                  "Refuse a level with more candidates than this (an object far larger than the hand); "
+                  "0: no cap")
+      ->default_val(c.max_candidates);
+  cmd->add_flag("--force", opts->force,
+                "Plan even on an object far outside the hand's scale (over 10 times its span or under "
+                "1/100)");
   cmd->add_option("--spacing", c.candidates.spacing, "Approach points on each superquadric, m apart")
       ->default_val(c.candidates.spacing);
   cmd->add_option("--standoff", c.candidates.standoff, "Start distance of the palm off the superquadric, m")
@@ -143,6 +186,7 @@ void RegisterPlan(CLI::App& app) {
     load.unit = geometry::ParseLengthUnit(opts->units);
     geometry::LoadedMesh loaded = geometry::LoadMesh(opts->mesh, load);
     const auto hand = LoadHand(opts->hand);
+    CheckScale(opts->mesh, loaded.mesh, load.unit, *hand, opts->force);
 
     const std::unique_ptr<archive::Cache> cache = OpenCache(opts->cache_dir, opts->no_cache);
     Progress progress("plan");
@@ -153,20 +197,25 @@ void RegisterPlan(CLI::App& app) {
     const std::string input_hash = archive::MeshHash(loaded.mesh);
     const sim::SimModel model(hand, std::move(loaded.mesh));
     const double start = progress.Seconds();
-    const planner::PlanResult result =
-        planner::Plan(model, decomposition.tree, config, [&](const planner::PlanProgress& p) {
-          const double rate = p.simulated / std::max(1e-9, progress.Seconds() - start);
-          std::ostringstream s;
-          s << "level " << p.level << " (" << p.round << "/" << p.rounds << "): " << p.done << "/" << p.total
-            << " candidates, best ε " << Fixed(p.best_epsilon, 3) << ", " << Fixed(rate, 0) << " sim/s";
-          progress.Update(s.str());
-        });
+    const auto report = [&](const planner::PlanProgress& p) {
+      const double rate = p.simulated / std::max(1e-9, progress.Seconds() - start);
+      std::ostringstream s;
+      s << "level " << p.level << " (" << p.round << "/" << p.rounds << "): " << p.done << "/" << p.total
+        << " candidates, best ε " << Fixed(p.best_epsilon, 3) << ", " << Fixed(rate, 0) << " sim/s";
+      progress.Update(s.str());
+    };
+    planner::PlanResult result;
+    try {
+      result = planner::Plan(model, decomposition.tree, config, report);
+    } catch (const planner::CandidateLimitError& e) {
+      throw std::runtime_error(std::string(e.what()) + " (--spacing, --max-candidates)");
+    }
     progress.Finish();
 
     std::cout << opts->mesh << ": tree of " << decomposition.tree.nodes.size() << " superquadrics"
               << (decomposition.from_cache ? " (from the cache)" : "") << ", mode "
               << planner::ModeString(config.mode, config.level) << ", threshold " << config.threshold << "\n";
-    PrintGrasps(result, std::cout);
+    PrintGrasps(result, config, std::cout);
     if (!opts->output.empty()) {
       const std::filesystem::path dir = opts->output;
       const archive::GraspPlan plan = archive::ToProto(model, decomposition.tree, config, result, input_hash, opts->mesh);

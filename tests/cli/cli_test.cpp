@@ -217,6 +217,94 @@ TEST(CliTest, PlanWritesRankedGraspsThatEvaluateReproduces) {
   EXPECT_EQ(RunCommand(kCli + " plan " + Quote((dir / "empty.obj").string())).exit_code, 1);
 }
 
+// The default box (6 x 9 x 14 cm) scaled, as a file read in the wrong unit makes it.
+fs::path ScaledBox(const TempDir& dir, double scale) {
+  geometry::TriangleMesh box = objects::MakeObject("box");
+  geometry::Transform(box, Eigen::Affine3d(Eigen::Scaling(scale)));
+  const fs::path file = dir / ("box_x" + std::to_string(static_cast<long>(scale)) + ".ply");
+  geometry::SaveMesh(box, file);
+  return file;
+}
+
+archive::GraspPlan ReadPlan(const fs::path& dir) {
+  std::ifstream json_file(dir / "grasps.json");
+  std::stringstream json;
+  json << json_file.rdbuf();
+  archive::GraspPlan plan;
+  archive::FromJson(json.str(), &plan);
+  return plan;
+}
+
+// A 14 m box (centimetres read as metres) used to run a million simulations in 196 s and
+// exit 0 without a word. plan now refuses it before any work, warns as inspect does, and
+// with --force the candidate cap stops it.
+TEST(CliTest, PlanRefusesAnObjectFarOutsideTheHandsScale) {
+  TempDir dir;
+  const fs::path huge = ScaledBox(dir, 100.0);
+  const auto refused = RunCommand(kCli + " plan " + Quote(huge.string()) + " --mode level=1 --no-cache");
+  EXPECT_EQ(refused.exit_code, 1) << refused.err;
+  EXPECT_EQ(Lines(refused.err), 1u) << refused.err;
+  EXPECT_EQ(refused.err.rfind("dtgrasp: error: " + huge.string() + ": the object is 14 m across", 0), 0u)
+      << refused.err;
+  for (const char* part : {"--units cm", "times the span of the barrett_bh8 hand", "--force"}) {
+    EXPECT_NE(refused.err.find(part), std::string::npos) << part << ": " << refused.err;
+  }
+  EXPECT_TRUE(refused.out.empty()) << refused.out;
+
+  // Forced, a 2.8 mm box is planned on, with both warnings.
+  const fs::path tiny = ScaledBox(dir, 0.02);
+  const auto forced = RunCommand(kCli + " plan " + Quote(tiny.string()) +
+                                 " --mode level=1 --no-cache --force "
+                                 "--budget 1");
+  EXPECT_EQ(forced.exit_code, 0) << forced.err;
+  EXPECT_EQ(
+      forced.err.rfind("dtgrasp: warning: the object is only 0.0028 m across, too small for a hand\n", 0), 0u)
+      << forced.err;
+  EXPECT_NE(forced.err.find("dtgrasp: warning: it is 1/"), std::string::npos) << forced.err;
+  EXPECT_NE(forced.err.find("of the span of the barrett_bh8 hand"), std::string::npos) << forced.err;
+  EXPECT_NE(forced.err.find("planning anyway (--force)"), std::string::npos) << forced.err;
+  EXPECT_EQ(Lines(forced.err), 2u) << forced.err;
+  EXPECT_NE(forced.out.find("simulated 1 of "), std::string::npos) << forced.out;
+
+  // The candidate cap: a level over it is refused before any simulation.
+  const fs::path mug = dir / "mug.stl";
+  ASSERT_EQ(RunCommand(kCli + " make-object mug -o " + Quote(mug.string())).exit_code, 0);
+  const auto capped = RunCommand(kCli + " plan " + Quote(mug.string()) +
+                                 " --mode level=1 --no-cache "
+                                 "--max-candidates 10");
+  EXPECT_EQ(capped.exit_code, 1) << capped.err;
+  EXPECT_EQ(Lines(capped.err), 1u) << capped.err;
+  EXPECT_EQ(capped.err.rfind("dtgrasp: error: level 1 (node 0) has ", 0), 0u) << capped.err;
+  EXPECT_NE(capped.err.find("more than the cap of 10 "), std::string::npos) << capped.err;
+  EXPECT_NE(capped.err.find("(--spacing, --max-candidates)"), std::string::npos) << capped.err;
+  EXPECT_TRUE(capped.out.empty()) << capped.out;
+}
+
+TEST(CliTest, PlanWarnsOnALargeObjectAndReportsTheBudget) {
+  TempDir dir;
+  const fs::path mesh = ScaledBox(dir, 7.0), out = dir / "plan";  // 0.98 m: implausible, not absurd
+  const auto r = RunCommand(kCli + " plan " + Quote(mesh.string()) +
+                            " --mode full --budget 5 --no-cache -o " + Quote(out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.rfind("dtgrasp: warning: the object is 0.98 m across, too large for a hand", 0), 0u)
+      << r.err;
+  EXPECT_EQ(Lines(r.err), 1u) << r.err;
+  EXPECT_NE(r.out.find("simulated 5 of "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("simulation budget of 5 reached (--budget): "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" candidates of level 1 not simulated, levels 2-6 not planned"), std::string::npos)
+      << r.out;
+  const archive::GraspPlan plan = ReadPlan(out);
+  EXPECT_EQ(plan.params().max_simulations(), 5u);
+  EXPECT_EQ(plan.stats().simulated(), 5u);
+  EXPECT_TRUE(plan.stats().budget_reached());
+  // Without a budget nothing is said about one.
+  const auto mug = dir / "mug.stl";
+  ASSERT_EQ(RunCommand(kCli + " make-object mug -o " + Quote(mug.string())).exit_code, 0);
+  const auto free = RunCommand(kCli + " plan " + Quote(mug.string()) + " --mode level=1 --no-cache --top 1");
+  ASSERT_EQ(free.exit_code, 0) << free.err;
+  EXPECT_EQ(free.out.find("budget"), std::string::npos) << free.out;
+}
+
 // An unwritable -o directory was found only after the work; an unwritable cache made
 // plan exit 1 after the decomposition.
 TEST(CliTest, UnwritableOutputFailsFirstAndUnwritableCacheOnlyWarns) {

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "fixture/fixture.h"
+#include "hand/hand_mesh.h"
 
 namespace dtgrasp::hand {
 namespace {
@@ -89,6 +90,28 @@ TEST(HandModelTest, LoadsBarrett) {
   EXPECT_DOUBLE_EQ(h.settings().close_step, 0.01);
   EXPECT_DOUBLE_EQ(h.settings().contact_merge_distance, 0.003);
   EXPECT_DOUBLE_EQ(h.thinnest_shape(), 0.019);
+}
+
+// The exact bounds of the shapes against the bounds of their tessellation (HandMesh,
+// cylinders as 24-gons: inside the exact bounds, at most r (1 - cos 7.5°) < 0.3 mm short).
+TEST(HandModelTest, BoundsAndSpanOfTheShapes) {
+  const HandModel& h = Barrett();
+  for (const double q : {0.0, 1.0}) {
+    HandState state = h.MakeState(h.settings().spread_preset);
+    for (std::size_t f = 0; f < h.fingers().size(); ++f) h.SetFinger(state, f, q);
+    const Eigen::AlignedBox3d exact = HandBounds(h, state.joint_values);
+    const Eigen::AlignedBox3d mesh = HandMesh(h, state.joint_values, Eigen::Isometry3d::Identity()).Bounds();
+    EXPECT_TRUE(exact.contains(mesh.min() + Eigen::Vector3d::Constant(1e-12))) << q;
+    EXPECT_TRUE(exact.contains(mesh.max() - Eigen::Vector3d::Constant(1e-12))) << q;
+    EXPECT_LT((exact.min() - mesh.min()).cwiseAbs().maxCoeff(), 3e-4) << q;
+    EXPECT_LT((exact.max() - mesh.max()).cwiseAbs().maxCoeff(), 3e-4) << q;
+  }
+  // The span is the open preshape's largest extent: the Barrett's is about 0.2 m.
+  const HandState open = h.MakeState(h.settings().spread_preset);
+  EXPECT_EQ(HandSpan(h), HandBounds(h, open.joint_values).sizes().maxCoeff());
+  EXPECT_GT(HandSpan(h), 0.1);
+  EXPECT_LT(HandSpan(h), 0.4);
+  DTGRASP_EXPECT_THROWS_MESSAGE(HandBounds(h, {0.0}), std::invalid_argument, "1 joint values for 11 joints");
 }
 
 TEST(HandModelTest, FingerOfLinkAndCollisionPairs) {

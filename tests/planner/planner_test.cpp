@@ -14,6 +14,7 @@
 
 #include "fixture/fixture.h"
 #include "objects/procedural.h"
+#include "planner/scale.h"
 
 namespace dtgrasp::planner {
 namespace {
@@ -190,6 +191,60 @@ TEST(PlannerTest, ABudgetEndingWhereGreedyStopsAnywayIsNotReportedAsReached) {
   EXPECT_TRUE(full_cut.stats.budget_reached);
   EXPECT_FALSE(full_cut.stats.greedy_stopped);
   EXPECT_EQ(full_cut.stats.levels.size(), 1u);
+}
+
+// A 14 m box (centimetres read as metres) made a million candidates at level 1, all
+// simulated, for nothing. The cap refuses such a round before any simulation.
+TEST(PlannerTest, ARoundOverTheCandidateCapIsRefusedBeforeSimulating) {
+  const Scene& scene = GetScene("mug");
+  PlannerConfig c = TestConfig(Mode::kLevel, 2);
+  const std::vector<int> parts = scene.tree.PartsAtLevel(2);
+  const std::size_t count =
+      NodeCandidates(scene.tree, parts, scene.model->hand().settings(), c.candidates).size();
+  ASSERT_GT(count, 10u);
+  c.max_simulations = 1;  // the cap is on candidates, not on simulations
+  c.max_candidates = count;
+  const PlanResult at_cap = Plan(*scene.model, scene.tree, c);
+  EXPECT_EQ(at_cap.stats.generated, count);
+  EXPECT_EQ(at_cap.stats.simulated, 1u);
+  c.max_candidates = count - 1;
+  int simulated = 0;
+  DTGRASP_EXPECT_THROWS_MESSAGE(Plan(*scene.model, scene.tree, c,
+                                     [&](const PlanProgress& p) { simulated += static_cast<int>(p.done); }),
+                                CandidateLimitError,
+                                "level 2 (nodes " + std::to_string(std::min(parts[0], parts[1])) + " " +
+                                    std::to_string(std::max(parts[0], parts[1])) + ") has " +
+                                    std::to_string(count) + " candidates, more than the cap of " +
+                                    std::to_string(count - 1) + " (PlannerConfig.max_candidates)");
+  EXPECT_EQ(simulated, 0);
+  c.max_candidates = 0;  // no cap
+  EXPECT_EQ(Plan(*scene.model, scene.tree, c).stats.generated, count);
+  // The default cap is far above what a hand-sized object makes.
+  EXPECT_GT(PlannerConfig{}.max_candidates, 10 * count);
+}
+
+TEST(PlannerTest, ObjectsFarOutsideTheHandsScaleAreRecognised) {
+  const hand::HandModel& hand = *Barrett();
+  const double span = hand::HandSpan(hand);
+  const auto box = [](double size) {
+    return Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.5 * size, size, 0.2 * size));
+  };
+  const ObjectScale mug = CompareScale(GetScene("mug").model->mesh().Bounds(), hand);
+  EXPECT_FALSE(mug.far_outside);
+  EXPECT_TRUE(mug.message.empty());
+  EXPECT_EQ(mug.hand_span, span);
+  EXPECT_FALSE(CompareScale(box(0.99 * kMaxObjectToHand * span), hand).far_outside);
+  EXPECT_FALSE(CompareScale(box(1.01 * kMinObjectToHand * span), hand).far_outside);
+  const ObjectScale large = CompareScale(box(14.0), hand);
+  EXPECT_TRUE(large.far_outside);
+  EXPECT_EQ(large.object_size, 14.0);
+  EXPECT_NE(large.message.find("the object is 14 m across, "), std::string::npos) << large.message;
+  EXPECT_NE(large.message.find("times the span of the barrett_bh8 hand"), std::string::npos) << large.message;
+  EXPECT_NE(large.message.find("(over 10 times)"), std::string::npos) << large.message;
+  const ObjectScale small = CompareScale(box(0.5 * kMinObjectToHand * span), hand);
+  EXPECT_TRUE(small.far_outside);
+  EXPECT_NE(small.message.find("1/200 of the span"), std::string::npos) << small.message;
+  EXPECT_NE(small.message.find("(under 1/100)"), std::string::npos) << small.message;
 }
 
 // --- ranking and the reported grasps -----------------------------------------------------
