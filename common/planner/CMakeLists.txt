@@ -4,6 +4,7 @@ add_library(dtgrasp_planner
   candidates.cpp
   ranking.cpp
   planner.cpp
+  worker_pool.cpp
   scale.cpp
 )
 add_library(dtgrasp::planner ALIAS dtgrasp_planner)

@@ -1,19 +1,15 @@
 #include "planner/planner.h"
 
 #include <algorithm>
-#include <atomic>
 #include <charconv>
 #include <chrono>
-#include <condition_variable>
-#include <exception>
-#include <functional>
 #include <limits>
 #include <mutex>
-#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 
+#include "planner/worker_pool.h"
 #include "quality/quality.h"
 
 namespace dtgrasp::planner {
@@ -31,102 +27,6 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
   msg << "PlannerConfig." << field << " = " << value << " is out of range " << range;
   throw std::invalid_argument(msg.str());
 }
-
-// A fixed set of simulation threads, each with its own SimData (made on that thread),
-// running one batch of jobs at a time. With one thread the jobs run on the caller's.
-class WorkerPool {
- public:
-  using Job = std::function<void(sim::SimData&, std::size_t)>;
-
-  WorkerPool(const sim::SimModel& model, int threads) : model_(model) {
-    if (threads <= 1) return;
-    workers_.reserve(static_cast<std::size_t>(threads));
-    for (int t = 0; t < threads; ++t) workers_.emplace_back([this] { Work(); });
-  }
-
-  ~WorkerPool() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    work_.notify_all();
-    for (std::thread& t : workers_) t.join();
-  }
-
-  WorkerPool(const WorkerPool&) = delete;
-  WorkerPool& operator=(const WorkerPool&) = delete;
-
-  /// Runs job(data, i) for every i in [0, count); returns when all are done. The first
-  /// exception a job throws stops the batch (jobs not yet started are skipped) and is
-  /// rethrown here.
-  void Run(std::size_t count, const Job& job) {
-    if (workers_.empty()) {
-      if (!local_) local_.emplace(model_);
-      for (std::size_t i = 0; i < count; ++i) job(*local_, i);
-      return;
-    }
-    std::unique_lock<std::mutex> lock(mutex_);
-    job_ = &job;
-    count_ = count;
-    next_.store(0);
-    abort_.store(false);
-    error_ = nullptr;
-    busy_ = workers_.size();
-    ++generation_;
-    work_.notify_all();
-    done_.wait(lock, [this] { return busy_ == 0; });
-    job_ = nullptr;
-    if (error_) std::rethrow_exception(error_);
-  }
-
- private:
-  void Work() {
-    std::optional<sim::SimData> data;
-    std::exception_ptr setup_error;
-    try {
-      data.emplace(model_);
-    } catch (...) {
-      setup_error = std::current_exception();
-    }
-    std::size_t seen = 0;
-    std::unique_lock<std::mutex> lock(mutex_);
-    while (true) {
-      work_.wait(lock, [&] { return stop_ || generation_ != seen; });
-      if (stop_) return;
-      seen = generation_;
-      const Job& job = *job_;
-      lock.unlock();
-      std::exception_ptr error = setup_error;
-      if (!error) {
-        try {
-          for (std::size_t i; !abort_.load() && (i = next_.fetch_add(1)) < count_;) job(*data, i);
-        } catch (...) {
-          error = std::current_exception();
-        }
-      }
-      lock.lock();
-      if (error) {
-        abort_.store(true);
-        if (!error_) error_ = error;
-      }
-      if (--busy_ == 0) done_.notify_all();
-    }
-  }
-
-  const sim::SimModel& model_;
-  std::optional<sim::SimData> local_;
-  std::vector<std::thread> workers_;
-  std::mutex mutex_;
-  std::condition_variable work_, done_;
-  std::size_t generation_ = 0;
-  const Job* job_ = nullptr;
-  std::size_t count_ = 0;
-  std::atomic<std::size_t> next_{0};
-  std::atomic<bool> abort_{false};
-  std::size_t busy_ = 0;
-  std::exception_ptr error_;
-  bool stop_ = false;
-};
 
 struct Round {
   int level = 1;
@@ -202,7 +102,9 @@ void PlannerConfig::Validate() const {
   if (top < 0) ThrowConfig("top", top, "[0, inf)");
   if (!(simulation.mu >= 0.0 && simulation.mu <= 10.0))
     ThrowConfig("simulation.mu", simulation.mu, "[0, 10]");
-  if (threads < 0) ThrowConfig("threads", threads, "[0, inf) (0 = all hardware threads)");
+  if (threads < 0 || threads > kMaxThreads) {
+    ThrowConfig("threads", threads, "[0, " + std::to_string(kMaxThreads) + "] (0 = one per hardware thread)");
+  }
 }
 
 std::string ModeString(Mode mode, int level) {
@@ -290,9 +192,10 @@ PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTre
 
   PlanResult out;
   PlanStats& stats = out.stats;
-  stats.threads = config.threads > 0 ? config.threads
-                                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  WorkerPool pool(model, stats.threads);
+  stats.threads = config.threads > 0
+                      ? config.threads
+                      : std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, kMaxThreads);
+  internal::WorkerPool pool(model, stats.threads);
 
   std::mutex progress_mutex;
   PlanProgress report;
@@ -390,7 +293,7 @@ PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTre
   // The volume needs the full 6-D hull (qhull): seconds for a grasp with many contacts,
   // so only for the reported grasps, on the pool.
   if (config.compute_volume) {
-    pool.Run(out.grasps.size(), [&](sim::SimData&, std::size_t i) {
+    pool.Run(out.grasps.size(), [&](std::size_t i) {
       Grasp& g = out.grasps[i];
       quality::QualityRequest q;
       q.mu = g.request.mu;

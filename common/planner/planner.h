@@ -40,6 +40,12 @@ enum class Mode {
   kLevel,   ///< the decomposition at one level k (k nodes)
 };
 
+/// Most simulation threads PlannerConfig::threads may ask for. The triangle-mesh queries
+/// are serialised (sim/sim.h), so more threads than cores do not simulate faster but
+/// slower: each thread that simulates builds its own copy of the mesh's collision tree
+/// (about 70 ms for 40 000 triangles, serialised too) and they all contend for the lock.
+inline constexpr int kMaxThreads = 64;
+
 /// Configuration of one planning job. Plain data with defaults (STYLE.md 8).
 struct PlannerConfig {
   /// The decomposition the tree must come from (the lead's cache key); Plan checks that
@@ -61,8 +67,8 @@ struct PlannerConfig {
   sim::EvalRequest simulation;
   /// Compute the grasp wrench space volume of the reported grasps (from their contacts).
   bool compute_volume = true;
-  /// Simulation threads, >= 0; 0 = std::thread::hardware_concurrency(). The result does
-  /// not depend on it.
+  /// Simulation threads, [0, kMaxThreads]; 0 = std::thread::hardware_concurrency() (at
+  /// most kMaxThreads). The result does not depend on it.
   int threads = 0;
   /// The simulation budget: stop after this many simulations in total (the first ones in
   /// planning order), 0 = no limit. PlanStats::budget_reached says when it cut the plan.
@@ -194,8 +200,9 @@ std::vector<std::size_t> Rank(const std::vector<Evaluation>& evaluations);
 /// object, in O). No stable grasp is an outcome (empty or unstable `grasps`), not an error.
 /// Throws std::invalid_argument for a bad config (Validate), a tree whose leaves differ
 /// from config.decomposition.leaves or that fails DecompositionTree::Validate, or a level
-/// outside [1, n]; CandidateLimitError for a round over config.max_candidates; rethrows
-/// what a simulation or the callback threw.
+/// outside [1, n]; CandidateLimitError for a round over config.max_candidates;
+/// std::runtime_error when a simulation thread cannot be started; rethrows what a
+/// simulation or the callback threw.
 PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTree& tree,
                 const PlannerConfig& config, const ProgressCallback& progress = {});
 

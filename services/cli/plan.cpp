@@ -11,6 +11,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "archive/archive.h"
 #include "archive/cache.h"
@@ -153,7 +154,10 @@ void RegisterPlan(CLI::App& app) {
       ->default_val("greedy");
   cmd->add_option("--threshold", c.threshold, "ε of a stable grasp (and greedy's stop)")->default_val(0.1);
   cmd->add_option("--top", c.top, "Distinct grasps to report")->default_val(10);
-  cmd->add_option("--threads", c.threads, "Simulation threads (0: one per core); results do not depend on it")
+  cmd->add_option("--threads", c.threads,
+                  "Simulation threads (0: one per core), at most " + std::to_string(planner::kMaxThreads) +
+                      "; results do not depend on it")
+      ->check(CLI::Range(0, planner::kMaxThreads))
       ->default_val(0);
   cmd->add_option("--budget", c.max_simulations,
                   "Stop after this many simulations in all (the first in planning order); 0: no limit")
@@ -181,6 +185,12 @@ void RegisterPlan(CLI::App& app) {
     auto& config = opts->config;
     std::tie(config.mode, config.level) = planner::ParseMode(opts->mode);
     config.Validate();
+    if (const unsigned cores = std::thread::hardware_concurrency();
+        cores > 0 && static_cast<unsigned>(config.threads) > cores) {
+      Warn("--threads " + std::to_string(config.threads) + " is more than the " + std::to_string(cores) +
+           " hardware threads: the simulations will not run faster but slower (the mesh queries are "
+           "serialised)");
+    }
     PrepareOutputDir(opts->output);
     geometry::LoadOptions load;
     load.unit = geometry::ParseLengthUnit(opts->units);

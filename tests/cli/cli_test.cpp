@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -303,6 +304,27 @@ TEST(CliTest, PlanWarnsOnALargeObjectAndReportsTheBudget) {
   const auto free = RunCommand(kCli + " plan " + Quote(mug.string()) + " --mode level=1 --no-cache --top 1");
   ASSERT_EQ(free.exit_code, 0) << free.err;
   EXPECT_EQ(free.out.find("budget"), std::string::npos) << free.out;
+}
+
+// 400 threads used to abort the process (std::terminate from a thread that could not be
+// created) and 300 took 12.6 s for 17 simulations.
+TEST(CliTest, PlanBoundsTheThreads) {
+  TempDir dir;
+  const fs::path mesh = dir / "sphere.stl";
+  ASSERT_EQ(RunCommand(kCli + " make-object sphere -o " + Quote(mesh.string())).exit_code, 0);
+  const auto r = RunCommand(kCli + " plan " + Quote(mesh.string()) + " --no-cache --threads 400");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--threads"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("400"), std::string::npos) << r.err;
+  const auto many = RunCommand(kCli + " plan " + Quote(mesh.string()) +
+                               " --no-cache --mode level=1 --budget 3 "
+                               "--threads 64 --top 1");
+  ASSERT_EQ(many.exit_code, 0) << many.err;
+  EXPECT_NE(many.out.find("simulated 3 of "), std::string::npos) << many.out;
+  EXPECT_NE(many.out.find("(64 threads)"), std::string::npos) << many.out;
+  if (std::thread::hardware_concurrency() < 64) {
+    EXPECT_NE(many.err.find("dtgrasp: warning: --threads 64 is more than the "), std::string::npos) << many.err;
+  }
 }
 
 // An unwritable -o directory was found only after the work; an unwritable cache made

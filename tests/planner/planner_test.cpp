@@ -416,6 +416,12 @@ TEST(PlannerTest, BadConfigIsAClearError) {
   c = TestConfig();
   c.threads = -2;
   DTGRASP_EXPECT_THROWS_MESSAGE(c.Validate(), std::invalid_argument, "PlannerConfig.threads");
+  c.threads = kMaxThreads + 1;  // 400 threads used to abort the process (std::terminate)
+  DTGRASP_EXPECT_THROWS_MESSAGE(c.Validate(), std::invalid_argument,
+                                "PlannerConfig.threads = " + std::to_string(kMaxThreads + 1) +
+                                    " is out of range [0, " + std::to_string(kMaxThreads) + "]");
+  c.threads = kMaxThreads;
+  EXPECT_NO_THROW(c.Validate());
   c = TestConfig();
   c.candidates.spacing = -1.0;
   DTGRASP_EXPECT_THROWS_MESSAGE(c.Validate(), std::invalid_argument, "CandidateConfig.spacing");
