@@ -1,20 +1,16 @@
 #include "planner/planner.h"
 
 #include <algorithm>
-#include <atomic>
 #include <charconv>
 #include <chrono>
-#include <condition_variable>
-#include <exception>
-#include <functional>
 #include <limits>
 #include <mutex>
-#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 
 #include "math/ranges.h"
+#include "planner/worker_pool.h"
 #include "quality/quality.h"
 #include "math/errors.h"
 #include "math/clock.h"
@@ -27,102 +23,6 @@ using math::Clock;
 using math::Seconds;
 
 constexpr std::string_view kConfig = "PlannerConfig";  // the struct Validate() names in its errors
-
-// A fixed set of simulation threads, each with its own SimData (made on that thread),
-// running one batch of jobs at a time. With one thread the jobs run on the caller's.
-class WorkerPool {
- public:
-  using Job = std::function<void(sim::SimData&, std::size_t)>;
-
-  WorkerPool(const sim::SimModel& model, int threads) : model_(model) {
-    if (threads <= 1) return;
-    workers_.reserve(static_cast<std::size_t>(threads));
-    for (int t = 0; t < threads; ++t) workers_.emplace_back([this] { Work(); });
-  }
-
-  ~WorkerPool() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    work_.notify_all();
-    for (std::thread& t : workers_) t.join();
-  }
-
-  WorkerPool(const WorkerPool&) = delete;
-  WorkerPool& operator=(const WorkerPool&) = delete;
-
-  /// Runs job(data, i) for every i in [0, count); returns when all are done. The first
-  /// exception a job throws stops the batch (jobs not yet started are skipped) and is
-  /// rethrown here.
-  void Run(std::size_t count, const Job& job) {
-    if (workers_.empty()) {
-      if (!local_) local_.emplace(model_);
-      for (std::size_t i = 0; i < count; ++i) job(*local_, i);
-      return;
-    }
-    std::unique_lock<std::mutex> lock(mutex_);
-    job_ = &job;
-    count_ = count;
-    next_.store(0);
-    abort_.store(false);
-    error_ = nullptr;
-    busy_ = workers_.size();
-    ++generation_;
-    work_.notify_all();
-    done_.wait(lock, [this] { return busy_ == 0; });
-    job_ = nullptr;
-    if (error_) std::rethrow_exception(error_);
-  }
-
- private:
-  void Work() {
-    std::optional<sim::SimData> data;
-    std::exception_ptr setup_error;
-    try {
-      data.emplace(model_);
-    } catch (...) {
-      setup_error = std::current_exception();
-    }
-    std::size_t seen = 0;
-    std::unique_lock<std::mutex> lock(mutex_);
-    while (true) {
-      work_.wait(lock, [&] { return stop_ || generation_ != seen; });
-      if (stop_) return;
-      seen = generation_;
-      const Job& job = *job_;
-      lock.unlock();
-      std::exception_ptr error = setup_error;
-      if (!error) {
-        try {
-          for (std::size_t i; !abort_.load() && (i = next_.fetch_add(1)) < count_;) job(*data, i);
-        } catch (...) {
-          error = std::current_exception();
-        }
-      }
-      lock.lock();
-      if (error) {
-        abort_.store(true);
-        if (!error_) error_ = error;
-      }
-      if (--busy_ == 0) done_.notify_all();
-    }
-  }
-
-  const sim::SimModel& model_;
-  std::optional<sim::SimData> local_;
-  std::vector<std::thread> workers_;
-  std::mutex mutex_;
-  std::condition_variable work_, done_;
-  std::size_t generation_ = 0;
-  const Job* job_ = nullptr;
-  std::size_t count_ = 0;
-  std::atomic<std::size_t> next_{0};
-  std::atomic<bool> abort_{false};
-  std::size_t busy_ = 0;
-  std::exception_ptr error_;
-  bool stop_ = false;
-};
 
 struct Round {
   int level = 1;
@@ -181,6 +81,21 @@ void Tally(const Evaluation& e, double threshold, LevelStats& s) {
   s.best_epsilon = std::max(s.best_epsilon, e.epsilon());
 }
 
+namespace {
+
+std::string CandidateLimitMessage(const LevelStats& level, const PlannerConfig& config) {
+  std::ostringstream msg;
+  msg << "level " << level.level << " (node" << (level.nodes.size() == 1 ? "" : "s");
+  for (int n : level.nodes) msg << " " << n;
+  msg << ") has " << level.generated << " candidates, more than the cap of " << config.max_candidates
+      << " (PlannerConfig.max_candidates) at approach points " << config.candidates.spacing
+      << " m apart: is the object far larger than the hand (a file in the wrong unit)? Raise the spacing or "
+         "the cap to plan on it anyway";
+  return msg.str();
+}
+
+}  // namespace
+
 void PlannerConfig::Validate() const {
   decomposition.Validate();
   if (mode == Mode::kLevel && !(level >= 1 && level <= decomposition.leaves)) {
@@ -195,7 +110,10 @@ void PlannerConfig::Validate() const {
   if (!math::kTopRange.Contains(top)) math::ThrowOutOfRange(kConfig, "top", top, math::kTopRange.ToString());
   if (!math::kFrictionMuRange.Contains(simulation.mu))
     math::ThrowOutOfRange(kConfig, "simulation.mu", simulation.mu, math::kFrictionMuRange.ToString());
-  if (threads < 0) math::ThrowOutOfRange(kConfig, "threads", threads, "[0, inf) (0 = all hardware threads)");
+  if (threads < 0 || threads > kMaxThreads) {
+    math::ThrowOutOfRange(kConfig, "threads", threads,
+                          "[0, " + std::to_string(kMaxThreads) + "] (0 = one per hardware thread)");
+  }
 }
 
 std::string ModeString(Mode mode, int level) {
@@ -283,9 +201,10 @@ PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTre
 
   PlanResult out;
   PlanStats& stats = out.stats;
-  stats.threads = config.threads > 0 ? config.threads
-                                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  WorkerPool pool(model, stats.threads);
+  stats.threads = config.threads > 0
+                      ? config.threads
+                      : std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, kMaxThreads);
+  internal::WorkerPool pool(model, stats.threads);
 
   std::mutex progress_mutex;
   PlanProgress report;
@@ -301,6 +220,9 @@ PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTre
     }
     std::vector<Candidate> candidates = NodeCandidates(tree, level.nodes, settings, config.candidates);
     level.generated = candidates.size();
+    if (config.max_candidates > 0 && candidates.size() > config.max_candidates) {
+      throw CandidateLimitError(CandidateLimitMessage(level, config));
+    }
     std::size_t count = candidates.size();
     bool budget_spent = false;  // the budget ends with this round
     if (config.max_simulations > 0) {
@@ -383,7 +305,7 @@ PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTre
   // The volume needs the full 6-D hull (qhull): seconds for a grasp with many contacts,
   // so only for the reported grasps, on the pool.
   if (config.compute_volume) {
-    pool.Run(out.grasps.size(), [&](sim::SimData&, std::size_t i) {
+    pool.Run(out.grasps.size(), [&](std::size_t i) {
       Grasp& g = out.grasps[i];
       g.volume = sim::GraspQuality(model, g.result.contacts, g.request.mu, g.request.quality_method, true).volume;
       g.result.volume = g.volume;

@@ -21,6 +21,7 @@
 #include <cstddef>
 #include <functional>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -38,6 +39,12 @@ enum class Mode {
   kFull,    ///< all levels (2n − 1 nodes)
   kLevel,   ///< the decomposition at one level k (k nodes)
 };
+
+/// Most simulation threads PlannerConfig::threads may ask for. The triangle-mesh queries
+/// are serialised (sim/sim.h), so more threads than cores do not simulate faster but
+/// slower: each thread that simulates builds its own copy of the mesh's collision tree
+/// (about 70 ms for 40 000 triangles, serialised too) and they all contend for the lock.
+inline constexpr int kMaxThreads = 64;
 
 /// Configuration of one planning job. Plain data with defaults (docs/conventions.md §8).
 struct PlannerConfig {
@@ -61,12 +68,17 @@ struct PlannerConfig {
   sim::EvalRequest simulation;
   /// Compute the grasp wrench space volume of the reported grasps (from their contacts).
   bool compute_volume = true;
-  /// Simulation threads, >= 0; 0 = std::thread::hardware_concurrency(). The result does
-  /// not depend on it.
+  /// Simulation threads, [0, kMaxThreads]; 0 = std::thread::hardware_concurrency() (at
+  /// most kMaxThreads). The result does not depend on it.
   int threads = 0;
-  /// Stop after this many simulations (the first ones in planning order), 0 = no limit.
-  /// For benchmarks at an equal simulation budget.
+  /// The simulation budget: stop after this many simulations in total (the first ones in
+  /// planning order), 0 = no limit. PlanStats::budget_reached says when it cut the plan.
   std::size_t max_simulations = 0;
+  /// Most candidates one round (one level; mode level=K: its K parts) may have, 0 = no
+  /// cap. A round over it is refused before any of it is simulated: that many means an
+  /// object far larger than the hand (a file in the wrong unit) or a spacing far too
+  /// fine. 100 000 is ample: a 0.42 x 0.63 x 0.98 m box has 5 000 at level 1 (25.4 mm).
+  std::size_t max_candidates = 100000;
 
   /// Throws std::invalid_argument naming the first field out of range, e.g.
   /// "PlannerConfig.threshold = -1 is out of range [0, inf)"; the nested configs name
@@ -176,6 +188,13 @@ struct PlanProgress {
 /// An exception thrown from it aborts the plan and is rethrown by Plan.
 using ProgressCallback = std::function<void(const PlanProgress&)>;
 
+/// A planning round has more candidates than PlannerConfig::max_candidates. what() names
+/// the level, the count, the cap and the spacing.
+class CandidateLimitError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// The simulation request of a candidate: config.simulation with the candidate's X_OH and
 /// spread, no volume.
 sim::EvalRequest MakeRequest(const Candidate& candidate, const PlannerConfig& config);
@@ -198,7 +217,9 @@ std::vector<std::size_t> Rank(const std::vector<Evaluation>& evaluations);
 /// object, in O). No stable grasp is an outcome (empty or unstable `grasps`), not an error.
 /// Throws std::invalid_argument for a bad config (Validate), a tree whose leaves differ
 /// from config.decomposition.leaves or that fails DecompositionTree::Validate, or a level
-/// outside [1, n]; rethrows what a simulation or the callback threw.
+/// outside [1, n]; CandidateLimitError for a round over config.max_candidates;
+/// std::runtime_error when a simulation thread cannot be started; rethrows what a
+/// simulation or the callback threw.
 PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTree& tree,
                 const PlannerConfig& config, const ProgressCallback& progress = {});
 

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -215,6 +216,197 @@ TEST(CliTest, PlanWritesRankedGraspsThatEvaluateReproduces) {
   }
   std::ofstream(dir / "empty.obj") << "";
   EXPECT_EQ(RunCommand(kCli + " plan " + Quote((dir / "empty.obj").string())).exit_code, 1);
+}
+
+// The default box (6 x 9 x 14 cm) scaled, as a file read in the wrong unit makes it.
+fs::path ScaledBox(const TempDir& dir, double scale) {
+  geometry::TriangleMesh box = objects::MakeObject("box");
+  geometry::Transform(box, Eigen::Affine3d(Eigen::Scaling(scale)));
+  const fs::path file = dir / ("box_x" + std::to_string(static_cast<long>(scale)) + ".ply");
+  geometry::SaveMesh(box, file);
+  return file;
+}
+
+archive::GraspPlan ReadPlan(const fs::path& dir) {
+  std::ifstream json_file(dir / "grasps.json");
+  std::stringstream json;
+  json << json_file.rdbuf();
+  archive::GraspPlan plan;
+  archive::FromJson(json.str(), &plan);
+  return plan;
+}
+
+// A 14 m box (centimetres read as metres) used to run a million simulations in 196 s and
+// exit 0 without a word. plan now refuses it before any work, warns as inspect does, and
+// with --force the candidate cap stops it.
+TEST(CliTest, PlanRefusesAnObjectFarOutsideTheHandsScale) {
+  TempDir dir;
+  const fs::path huge = ScaledBox(dir, 100.0);
+  const auto refused = RunCommand(kCli + " plan " + Quote(huge.string()) + " --mode level=1 --no-cache");
+  EXPECT_EQ(refused.exit_code, 1) << refused.err;
+  EXPECT_EQ(Lines(refused.err), 1u) << refused.err;
+  EXPECT_EQ(refused.err.rfind("dtgrasp: error: " + huge.string() + ": the object is 14 m across", 0), 0u)
+      << refused.err;
+  for (const char* part : {"--units cm", "times the span of the barrett_bh8 hand", "--force"}) {
+    EXPECT_NE(refused.err.find(part), std::string::npos) << part << ": " << refused.err;
+  }
+  EXPECT_TRUE(refused.out.empty()) << refused.out;
+
+  // Forced, a 2.8 mm box is planned on, with both warnings.
+  const fs::path tiny = ScaledBox(dir, 0.02);
+  const auto forced = RunCommand(kCli + " plan " + Quote(tiny.string()) +
+                                 " --mode level=1 --no-cache --force "
+                                 "--budget 1");
+  EXPECT_EQ(forced.exit_code, 0) << forced.err;
+  EXPECT_EQ(
+      forced.err.rfind("dtgrasp: warning: the object is only 0.0028 m across, too small for a hand\n", 0), 0u)
+      << forced.err;
+  EXPECT_NE(forced.err.find("dtgrasp: warning: it is 1/"), std::string::npos) << forced.err;
+  EXPECT_NE(forced.err.find("of the span of the barrett_bh8 hand"), std::string::npos) << forced.err;
+  EXPECT_NE(forced.err.find("planning anyway (--force)"), std::string::npos) << forced.err;
+  EXPECT_EQ(Lines(forced.err), 2u) << forced.err;
+  EXPECT_NE(forced.out.find("simulated 1 of "), std::string::npos) << forced.out;
+
+  // The candidate cap: a level over it is refused before any simulation.
+  const fs::path mug = dir / "mug.stl";
+  ASSERT_EQ(RunCommand(kCli + " make-object mug -o " + Quote(mug.string())).exit_code, 0);
+  const auto capped = RunCommand(kCli + " plan " + Quote(mug.string()) +
+                                 " --mode level=1 --no-cache "
+                                 "--max-candidates 10");
+  EXPECT_EQ(capped.exit_code, 1) << capped.err;
+  EXPECT_EQ(Lines(capped.err), 1u) << capped.err;
+  EXPECT_EQ(capped.err.rfind("dtgrasp: error: level 1 (node 0) has ", 0), 0u) << capped.err;
+  EXPECT_NE(capped.err.find("more than the cap of 10 "), std::string::npos) << capped.err;
+  EXPECT_NE(capped.err.find("(--spacing, --max-candidates)"), std::string::npos) << capped.err;
+  EXPECT_TRUE(capped.out.empty()) << capped.out;
+}
+
+TEST(CliTest, PlanWarnsOnALargeObjectAndReportsTheBudget) {
+  TempDir dir;
+  const fs::path mesh = ScaledBox(dir, 7.0), out = dir / "plan";  // 0.98 m: implausible, not absurd
+  const auto r = RunCommand(kCli + " plan " + Quote(mesh.string()) +
+                            " --mode full --budget 5 --no-cache -o " + Quote(out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.rfind("dtgrasp: warning: the object is 0.98 m across, too large for a hand", 0), 0u)
+      << r.err;
+  EXPECT_EQ(Lines(r.err), 1u) << r.err;
+  EXPECT_NE(r.out.find("simulated 5 of "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("simulation budget of 5 reached (--budget): "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" candidates of level 1 not simulated, levels 2-6 not planned"), std::string::npos)
+      << r.out;
+  const archive::GraspPlan plan = ReadPlan(out);
+  EXPECT_EQ(plan.params().max_simulations(), 5u);
+  EXPECT_EQ(plan.stats().simulated(), 5u);
+  EXPECT_TRUE(plan.stats().budget_reached());
+  // Without a budget nothing is said about one.
+  const auto mug = dir / "mug.stl";
+  ASSERT_EQ(RunCommand(kCli + " make-object mug -o " + Quote(mug.string())).exit_code, 0);
+  const auto free = RunCommand(kCli + " plan " + Quote(mug.string()) + " --mode level=1 --no-cache --top 1");
+  ASSERT_EQ(free.exit_code, 0) << free.err;
+  EXPECT_EQ(free.out.find("budget"), std::string::npos) << free.out;
+}
+
+// 400 threads used to abort the process (std::terminate from a thread that could not be
+// created) and 300 took 12.6 s for 17 simulations.
+TEST(CliTest, PlanBoundsTheThreads) {
+  TempDir dir;
+  const fs::path mesh = dir / "sphere.stl";
+  ASSERT_EQ(RunCommand(kCli + " make-object sphere -o " + Quote(mesh.string())).exit_code, 0);
+  const auto r = RunCommand(kCli + " plan " + Quote(mesh.string()) + " --no-cache --threads 400");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--threads"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("400"), std::string::npos) << r.err;
+  const auto many = RunCommand(kCli + " plan " + Quote(mesh.string()) +
+                               " --no-cache --mode level=1 --budget 3 "
+                               "--threads 64 --top 1");
+  ASSERT_EQ(many.exit_code, 0) << many.err;
+  EXPECT_NE(many.out.find("simulated 3 of "), std::string::npos) << many.out;
+  EXPECT_NE(many.out.find("(64 threads)"), std::string::npos) << many.out;
+  if (std::thread::hardware_concurrency() < 64) {
+    EXPECT_NE(many.err.find("dtgrasp: warning: --threads 64 is more than the "), std::string::npos) << many.err;
+  }
+}
+
+// An unwritable -o directory was found only after the work; an unwritable cache made
+// plan exit 1 after the decomposition.
+TEST(CliTest, UnwritableOutputFailsFirstAndUnwritableCacheOnlyWarns) {
+  TempDir dir;
+  const fs::path mesh = dir / "sphere.stl", file = dir / "file";
+  ASSERT_EQ(RunCommand(kCli + " make-object sphere -o " + Quote(mesh.string())).exit_code, 0);
+  std::ofstream(file) << "a file, not a directory";
+  for (const char* sub : {"plan", "decompose"}) {
+    const std::string cmd = kCli + " " + sub + " " + Quote(mesh.string()) + " --leaves 2 --points 500";
+    // -o under a regular file: not even root can create it.
+    const auto bad_out = RunCommand(cmd + " --no-cache -o " + Quote((file / "out").string()));
+    EXPECT_EQ(bad_out.exit_code, 1) << sub << ": " << bad_out.err;
+    EXPECT_EQ(Lines(bad_out.err), 1u) << sub << ": " << bad_out.err;
+    EXPECT_NE(
+        bad_out.err.find("dtgrasp: error: -o '" + (file / "out").string() + "': cannot create the directory"),
+        std::string::npos)
+        << sub << ": " << bad_out.err;
+    EXPECT_TRUE(bad_out.out.empty()) << sub << ": the work was done first:\n" << bad_out.out;
+
+    const auto bad_cache = RunCommand(cmd + " --cache " + Quote((file / "cache").string()) + " -o " +
+                                      Quote((dir / (std::string(sub) + "_out")).string()));
+    EXPECT_EQ(bad_cache.exit_code, 0) << sub << ": " << bad_cache.err;
+    EXPECT_EQ(bad_cache.err.rfind("dtgrasp: warning: decomposition cache '" + (file / "cache").string() +
+                                      "': cannot create the directory",
+                                  0),
+              0u)
+        << sub << ": " << bad_cache.err;
+    EXPECT_NE(bad_cache.err.find("going on without the cache"), std::string::npos)
+        << sub << ": " << bad_cache.err;
+    EXPECT_EQ(Lines(bad_cache.err), 1u) << sub << ": " << bad_cache.err;
+    EXPECT_NE(bad_cache.out.find("wrote"), std::string::npos) << sub << ": " << bad_cache.out;
+  }
+}
+
+// No silent defaults: NaN was evaluate's "unset" marker, and an out-of-range spread was
+// reported in radians to a user who typed degrees.
+TEST(CliTest, EvaluateSpreadIsCheckedInDegrees) {
+  TempDir dir;
+  const fs::path mesh = dir / "cyl.stl";
+  ASSERT_EQ(RunCommand(kCli + " make-object cylinder -o " + Quote(mesh.string())).exit_code, 0);
+  const std::string cmd = kCli + " evaluate " + Quote(mesh.string()) +
+                          " --pose 0.15,0,0,0.70710678118654757,0,-0.70710678118654757,0";
+  for (const char* bad : {"nan", "inf"}) {
+    const auto r = RunCommand(cmd + " --spread-deg " + bad);
+    EXPECT_EQ(r.exit_code, 1) << bad << ": " << r.out;
+    EXPECT_NE(r.err.find("--spread-deg"), std::string::npos) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("is not a finite angle"), std::string::npos) << bad << ": " << r.err;
+  }
+  const auto wide = RunCommand(cmd + " --spread-deg 200");
+  EXPECT_EQ(wide.exit_code, 1) << wide.out;
+  EXPECT_EQ(wide.err,
+            "dtgrasp: error: --spread-deg 200 is outside the barrett_bh8 hand's spread range [0, 180] "
+            "degrees\n");
+  const auto edge = RunCommand(cmd + " --spread-deg 180 --json");
+  EXPECT_EQ(edge.exit_code, 0) << edge.err;
+  archive::GraspResult at_edge;
+  archive::FromJson(edge.out, &at_edge);
+  EXPECT_NEAR(at_edge.spread(), M_PI, 1e-15);
+  const auto preset = RunCommand(cmd + " --json");  // unset: the hand's preset
+  ASSERT_EQ(preset.exit_code, 0) << preset.err;
+  archive::GraspResult unset;
+  archive::FromJson(preset.out, &unset);
+  EXPECT_NEAR(unset.spread(), M_PI / 3.0, 1e-15);
+}
+
+TEST(CliTest, AbsurdScalesAndNonUnitNormalsAreRefused) {
+  TempDir dir;
+  geometry::TriangleMesh box = objects::MakeObject("box");
+  geometry::Transform(box, Eigen::Affine3d(Eigen::Scaling(1e30)));
+  const fs::path huge = dir / "huge.ply";
+  geometry::SaveMesh(box, huge);
+  // The hand starts inside this box; at 1e30 the ray parity test used to say "missed".
+  const auto r = RunCommand(kCli + " evaluate " + Quote(huge.string()) + " --pose 0,0,0,1,0,0,0");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.err.find("absurd scale"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  std::ofstream(dir / "contacts.txt") << "center 0 0 0\nmax_radius 0.05\ncontact 0.05 0 0 -2 0 0\n";
+  const auto q = RunCommand(kCli + " quality " + Quote((dir / "contacts.txt").string()));
+  EXPECT_EQ(q.exit_code, 1) << q.out;
+  EXPECT_NE(q.err.find(":3: contact normal (-2, 0, 0) has length 2, not 1"), std::string::npos) << q.err;
 }
 
 TEST(CliTest, InspectWarnsWhenAMillimetreFileIsReadAsMetres) {
