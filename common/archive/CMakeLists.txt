@@ -1,9 +1,9 @@
-# protobuf helpers: JSON for the CLI, binary files on disk (archive/archive.h), and
-# conversions from the libraries' types (archive/convert.h).
+# Serialisation only: protobuf helpers (JSON for the CLI, binary files on disk:
+# archive/archive.h) and conversions of the libraries' types to and from the archive
+# schema (convert, tree, grasp, plan). Hashing and caching are common/cache.
 add_library(dtgrasp_archive
   archive.cpp
   convert.cpp
-  cache.cpp
   tree.cpp
   grasp.cpp
   plan.cpp

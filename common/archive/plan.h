@@ -8,7 +8,7 @@
 
 namespace dtgrasp::archive {
 
-/// `input_hash` is MeshHash of the mesh as loaded (the model's mesh may have had its
+/// `input_hash` is cache::MeshHash of the mesh as loaded (the model's mesh may have had its
 /// winding re-oriented); `source` names the file.
 GraspPlan ToProto(const sim::SimModel& model, const superquadric::DecompositionTree& tree,
                   const planner::PlannerConfig& config, const planner::PlanResult& result,

@@ -9,7 +9,8 @@
 #include <string>
 
 #include "archive/archive.h"
-#include "archive/cache.h"
+#include "cache/cache.h"
+#include "cache/decomposition_cache.h"
 #include "archive/tree.h"
 #include "commands.h"
 #include "palette.h"
@@ -98,11 +99,11 @@ void RegisterDecompose(CLI::App& app) {
     load.unit = geometry::ParseLengthUnit(opts->units);
     const geometry::LoadedMesh loaded = geometry::LoadMesh(opts->mesh, load);
 
-    const std::unique_ptr<archive::Cache> cache = OpenCache(opts->cache_dir, opts->no_cache);
+    const std::unique_ptr<cache::Cache> cache = OpenCache(opts->cache_dir, opts->no_cache);
     Progress progress("decompose");
     progress.Update(std::to_string(opts->config.sample_points) + " points into " + std::to_string(opts->config.leaves) +
                     " leaves");
-    const archive::CachedDecomposition result = archive::DecomposeCached(loaded.mesh, opts->config, cache.get());
+    const cache::CachedDecomposition result = cache::DecomposeCached(loaded.mesh, opts->config, cache.get());
     progress.Finish();
     WarnIfNotStored(result);
 
@@ -118,7 +119,7 @@ void RegisterDecompose(CLI::App& app) {
     std::cout.unsetf(std::ios::floatfield);
     PrintTree(tree, std::cout);
     if (!opts->output.empty()) {
-      const auto proto = archive::ToProto(tree, archive::MeshHash(loaded.mesh), opts->config);
+      const auto proto = archive::ToProto(tree, cache::MeshHash(loaded.mesh), opts->config);
       WriteOutputs(opts->output, loaded.mesh, tree, proto);
       std::cout << "wrote " << opts->output << "/tree.json, object.glb, level_1.glb .. level_" << tree.levels()
                 << ".glb\n";

@@ -14,7 +14,8 @@
 #include <thread>
 
 #include "archive/archive.h"
-#include "archive/cache.h"
+#include "cache/cache.h"
+#include "cache/decomposition_cache.h"
 #include "archive/plan.h"
 #include "archive/tree.h"
 #include "commands.h"
@@ -204,13 +205,13 @@ void RegisterPlan(CLI::App& app) {
     const auto hand = LoadHand(opts->hand);
     CheckScale(opts->mesh, loaded.mesh, load.unit, *hand, opts->force);
 
-    const std::unique_ptr<archive::Cache> cache = OpenCache(opts->cache_dir, opts->no_cache);
+    const std::unique_ptr<cache::Cache> cache = OpenCache(opts->cache_dir, opts->no_cache);
     Progress progress("plan");
     progress.Update("decomposing");
-    const archive::CachedDecomposition decomposition =
-        archive::DecomposeCached(loaded.mesh, config.decomposition, cache.get());
+    const cache::CachedDecomposition decomposition =
+        cache::DecomposeCached(loaded.mesh, config.decomposition, cache.get());
     WarnIfNotStored(decomposition);
-    const std::string input_hash = archive::MeshHash(loaded.mesh);
+    const std::string input_hash = cache::MeshHash(loaded.mesh);
     const sim::SimModel model(hand, std::move(loaded.mesh));
     const double start = progress.Seconds();
     const auto report = [&](const planner::PlanProgress& p) {

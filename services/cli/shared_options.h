@@ -9,7 +9,8 @@
 #include <string>
 
 #include "archive/archive.h"
-#include "archive/cache.h"
+#include "cache/cache.h"
+#include "cache/decomposition_cache.h"
 #include "archive/tree.h"
 #include "hand/hand_model.h"
 
@@ -26,10 +27,10 @@ inline std::shared_ptr<const hand::HandModel> LoadHand(const std::string& file) 
 
 /// The cache in --cache DIR (or the default directory); none with --no-cache. A cache
 /// directory that cannot be written is no reason to fail: warn and go on without it.
-inline std::unique_ptr<archive::Cache> OpenCache(const std::string& dir, bool no_cache) {
+inline std::unique_ptr<cache::Cache> OpenCache(const std::string& dir, bool no_cache) {
   if (no_cache) return nullptr;
   auto cache =
-      std::make_unique<archive::Cache>(dir.empty() ? archive::DefaultCacheDir() : std::filesystem::path(dir));
+      std::make_unique<cache::Cache>(dir.empty() ? cache::DefaultCacheDir() : std::filesystem::path(dir));
   if (const auto problem = cache->WriteProblem()) {
     Warn("decomposition cache " + *problem + "; going on without the cache");
     return nullptr;
@@ -38,7 +39,7 @@ inline std::unique_ptr<archive::Cache> OpenCache(const std::string& dir, bool no
 }
 
 /// Warns when the decomposition could not be stored in the cache (the result stands).
-inline void WarnIfNotStored(const archive::CachedDecomposition& decomposition) {
+inline void WarnIfNotStored(const cache::CachedDecomposition& decomposition) {
   if (!decomposition.store_error.empty()) {
     Warn("the decomposition was not cached: " + decomposition.store_error);
   }

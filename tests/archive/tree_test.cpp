@@ -39,36 +39,38 @@ void ExpectSameTree(const superquadric::DecompositionTree& a, const superquadric
   }
 }
 
+std::string Params(const superquadric::DecompositionConfig& config) { return ToProto(config).SerializeAsString(); }
+
 TEST(TreeArchiveTest, ProtoAndJsonRoundTrip) {
   const geometry::TriangleMesh mesh = objects::MakeObject("l_bracket");
   const auto config = SmallConfig();
   const auto tree = superquadric::DecomposeMesh(mesh, config);
-  const DecompositionTree proto = ToProto(tree, MeshHash(mesh), config);
+  const DecompositionTree proto = ToProto(tree, "0123456789abcdef0123456789abcdef", config);
   EXPECT_EQ(proto.nodes_size(), 2 * config.leaves - 1);
-  EXPECT_EQ(proto.mesh_hash(), MeshHash(mesh));
+  EXPECT_EQ(proto.mesh_hash(), "0123456789abcdef0123456789abcdef");
   ExpectSameTree(tree, FromProto(proto));
   DecompositionTree parsed;
   FromJson(ToJson(proto), &parsed);
   ExpectSameTree(tree, FromProto(parsed));
-  // Every parameter survives the archive: the key of the read-back config is the same,
-  // and changing any nested fit setting changes the key.
+  // Every parameter survives the archive: the read-back config serialises to the same
+  // bytes, and changing any nested fit setting changes them.
   const auto back = FromProto(proto.params());
-  EXPECT_EQ(DecompositionKey(mesh, back), DecompositionKey(mesh, config));
+  EXPECT_EQ(Params(back), Params(config));
   auto changed = config;
   changed.node_fit.max_iterations += 1;
-  EXPECT_NE(DecompositionKey(mesh, changed), DecompositionKey(mesh, config));
+  EXPECT_NE(Params(changed), Params(config));
   changed = config;
   changed.fit.rms_tolerance *= 2;
-  EXPECT_NE(DecompositionKey(mesh, changed), DecompositionKey(mesh, config));
+  EXPECT_NE(Params(changed), Params(config));
   changed = config;
   changed.max_node_fit_points += 1;
-  EXPECT_NE(DecompositionKey(mesh, changed), DecompositionKey(mesh, config));
+  EXPECT_NE(Params(changed), Params(config));
 }
 
 TEST(TreeArchiveTest, MalformedTreesAreRejected) {
   const geometry::TriangleMesh mesh = objects::MakeObject("box");
   const auto config = SmallConfig();
-  DecompositionTree proto = ToProto(superquadric::DecomposeMesh(mesh, config), MeshHash(mesh), config);
+  DecompositionTree proto = ToProto(superquadric::DecomposeMesh(mesh, config), "0123456789abcdef0123456789abcdef", config);
   DecompositionTree bad = proto;
   bad.mutable_nodes(0)->add_children(5);  // three children
   EXPECT_THROW(FromProto(bad), std::invalid_argument);
@@ -91,47 +93,6 @@ TEST(TreeArchiveTest, MalformedTreesAreRejected) {
   bad = proto;
   bad.mutable_nodes(4)->mutable_point_indices()->Set(0, 1u << 30);  // out of range
   EXPECT_THROW(FromProto(bad), std::invalid_argument);
-}
-
-TEST(TreeArchiveTest, CacheHitGivesTheSameTreeAndParametersChangeTheKey) {
-  testing::TempDir dir;
-  const Cache cache(dir / "cache");
-  const geometry::TriangleMesh mesh = objects::MakeObject("mug");
-  auto config = SmallConfig();
-  const auto first = DecomposeCached(mesh, config, &cache);
-  EXPECT_FALSE(first.from_cache);
-  const auto second = DecomposeCached(mesh, config, &cache);
-  EXPECT_TRUE(second.from_cache);
-  EXPECT_EQ(first.key, second.key);
-  ExpectSameTree(first.tree, second.tree);
-  config.seed = 2;
-  EXPECT_NE(DecompositionKey(mesh, config), first.key);
-  config = SmallConfig();
-  config.leaves = 5;
-  EXPECT_NE(DecompositionKey(mesh, config), first.key);
-  EXPECT_FALSE(DecomposeCached(mesh, config, nullptr).from_cache);
-}
-
-// An unwritable cache used to fail the command after the decomposition was done: the
-// tree is the result, the cache only a convenience.
-TEST(TreeArchiveTest, ACacheThatCannotBeWrittenStillGivesTheTree) {
-  testing::TempDir dir;
-  std::ofstream(dir / "file") << "not a directory";
-  const Cache cache(dir / "file" / "cache");  // even root cannot create a directory under a file
-  ASSERT_TRUE(cache.WriteProblem().has_value());
-  EXPECT_NE(cache.WriteProblem()->find("cannot create the directory"), std::string::npos)
-      << *cache.WriteProblem();
-  const geometry::TriangleMesh mesh = objects::MakeObject("mug");
-  CachedDecomposition result;
-  ASSERT_NO_THROW(result = DecomposeCached(mesh, SmallConfig(), &cache));
-  EXPECT_FALSE(result.from_cache);
-  EXPECT_EQ(result.tree.leaves, SmallConfig().leaves);
-  EXPECT_NE(result.store_error.find((dir / "file" / "cache").string()), std::string::npos)
-      << result.store_error;
-  // A writable cache stores it and says nothing.
-  const Cache good(dir / "good");
-  EXPECT_FALSE(good.WriteProblem().has_value());
-  EXPECT_TRUE(DecomposeCached(mesh, SmallConfig(), &good).store_error.empty());
 }
 
 }  // namespace

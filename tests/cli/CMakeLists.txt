@@ -1,3 +1,3 @@
-dtgrasp_add_test(NAME cli_test SOURCES cli_test.cpp LIBS dtgrasp::geometry dtgrasp::objects dtgrasp::archive)
+dtgrasp_add_test(NAME cli_test SOURCES cli_test.cpp LIBS dtgrasp::geometry dtgrasp::objects dtgrasp::archive dtgrasp::cache)
 target_compile_definitions(cli_test PRIVATE DTGRASP_CLI="$<TARGET_FILE:dtgrasp>")
 add_dependencies(cli_test dtgrasp)

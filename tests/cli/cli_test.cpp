@@ -11,7 +11,7 @@
 
 #include "archive.pb.h"
 #include "archive/archive.h"
-#include "archive/cache.h"
+#include "cache/cache.h"
 #include "fixture/fixture.h"
 #include "fixture/run.h"
 #include "geometry/mesh_io.h"
@@ -181,7 +181,7 @@ TEST(CliTest, PlanWritesRankedGraspsThatEvaluateReproduces) {
   EXPECT_EQ(plan.params().mode(), "greedy");
   // The input hash identifies the file's mesh as loaded (the same as the tree's and the
   // decomposition cache's), not the simulation's re-oriented copy.
-  EXPECT_EQ(plan.input_hash(), archive::MeshHash(geometry::LoadMesh(mesh).mesh));
+  EXPECT_EQ(plan.input_hash(), cache::MeshHash(geometry::LoadMesh(mesh).mesh));
   EXPECT_EQ(plan.tree().mesh_hash(), plan.input_hash());
   EXPECT_EQ(plan.tree().nodes_size(), 11);
   ASSERT_EQ(plan.grasps_size(), 5);

@@ -1,4 +1,4 @@
-#include "archive/cache.h"
+#include "cache/cache.h"
 
 #include <cmath>
 #include <fstream>
@@ -9,7 +9,7 @@
 #include "fixture/fixture.h"
 #include "objects/procedural.h"
 
-namespace dtgrasp::archive {
+namespace dtgrasp::cache {
 namespace {
 
 TEST(CacheTest, MeshHashIsStableAndSensitive) {
@@ -31,7 +31,7 @@ TEST(CacheTest, MeshHashIsStableAndSensitive) {
 TEST(CacheTest, StoreLoadAndDamagedEntries) {
   testing::TempDir dir;
   const Cache cache(dir / "cache");
-  MeshSummary in, out;
+  archive::MeshSummary in, out;
   in.set_source("x.stl");
   in.set_volume(0.25);
   EXPECT_FALSE(cache.Load("summary", "k1", &out));
@@ -46,4 +46,4 @@ TEST(CacheTest, StoreLoadAndDamagedEntries) {
 }
 
 }  // namespace
-}  // namespace dtgrasp::archive
+}  // namespace dtgrasp::cache

@@ -1,4 +1,4 @@
-#include "archive/cache.h"
+#include "cache/cache.h"
 
 #include <cstdlib>
 #include <cstring>
@@ -6,7 +6,7 @@
 
 #include "archive/archive.h"
 
-namespace dtgrasp::archive {
+namespace dtgrasp::cache {
 
 namespace {
 constexpr std::uint64_t kFnvPrime = 0x100000001b3ULL;
@@ -68,21 +68,21 @@ bool Cache::Load(std::string_view kind, std::string_view key, google::protobuf::
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return false;
   try {
-    ReadBinary(path, message);
+    archive::ReadBinary(path, message);
     return true;
   } catch (const std::exception&) {
     return false;  // a damaged entry is a miss; Store overwrites it
   }
 }
 
-std::optional<std::string> Cache::WriteProblem() const { return MakeWritableDirectory(dir_); }
+std::optional<std::string> Cache::WriteProblem() const { return archive::MakeWritableDirectory(dir_); }
 
 void Cache::Store(std::string_view kind, std::string_view key, const google::protobuf::Message& message) const {
   const auto path = PathOf(kind, key);
   std::error_code ec;
   std::filesystem::create_directories(path.parent_path(), ec);
   if (ec) throw std::runtime_error(path.parent_path().string() + ": cannot create cache directory: " + ec.message());
-  WriteBinary(path, message);
+  archive::WriteBinary(path, message);
 }
 
-}  // namespace dtgrasp::archive
+}  // namespace dtgrasp::cache

@@ -14,7 +14,7 @@ namespace google::protobuf {
 class Message;
 }
 
-namespace dtgrasp::archive {
+namespace dtgrasp::cache {
 
 /// 128-bit content hash (two independent 64-bit FNV-1a streams) as 32 hex digits.
 class ContentHasher {
@@ -56,4 +56,4 @@ class Cache {
   std::filesystem::path dir_;
 };
 
-}  // namespace dtgrasp::archive
+}  // namespace dtgrasp::cache
