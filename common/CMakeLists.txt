@@ -1,8 +1,8 @@
 # One library target per folder, in dependency order: a folder uses only those above it here.
 add_subdirectory(math)
 add_subdirectory(geometry)
-add_subdirectory(objects)
 add_subdirectory(superquadric)
+add_subdirectory(objects)
 add_subdirectory(quality)
 add_subdirectory(hand)
 add_subdirectory(sim)

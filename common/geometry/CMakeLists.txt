@@ -6,6 +6,7 @@ add_library(dtgrasp_geometry
   sampling.cpp
   summary.cpp
   orientation.cpp
+  ring_stack.cpp
 )
 add_library(dtgrasp::geometry ALIAS dtgrasp_geometry)
 target_include_directories(dtgrasp_geometry PUBLIC ${PROJECT_SOURCE_DIR}/common)

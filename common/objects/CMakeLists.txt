@@ -8,4 +8,5 @@ add_library(dtgrasp_objects
 )
 add_library(dtgrasp::objects ALIAS dtgrasp_objects)
 target_include_directories(dtgrasp_objects PUBLIC ${PROJECT_SOURCE_DIR}/common)
-target_link_libraries(dtgrasp_objects PUBLIC dtgrasp::geometry Eigen3::Eigen)
+# superquadric: MakeSuperquadric is the superquadric library's surface mesh.
+target_link_libraries(dtgrasp_objects PUBLIC dtgrasp::geometry Eigen3::Eigen PRIVATE dtgrasp::superquadric)

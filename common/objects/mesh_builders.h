@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "geometry/ring_stack.h"
 #include "geometry/triangle_mesh.h"
 
 namespace dtgrasp::objects::internal {
@@ -25,36 +26,9 @@ void RequireSegments(std::string_view what, std::string_view name, int segments,
   ::dtgrasp::objects::internal::Check((ok), #ok, __FILE__, __LINE__)
 void Check(bool ok, const char* condition, const char* file, int line);
 
-/// A stack of rings triangulated strip by strip. Ring i is a pole (count 1) or a closed
-/// loop of count[i] vertices at angles 2πk/count[i], k = 0..count-1, counter-clockwise
-/// about the stack's axis. Neighbouring counts are equal or differ by a factor 2 (the
-/// smaller ring's vertices sit at every second angle of the larger); poles only at the
-/// ends. Normals come out along (direction of increasing k) x (direction from ring i to
-/// ring i+1): for a surface of revolution about +z, k counter-clockwise seen from +z,
-/// they point outward when the profile has the solid on its left in the (r, z)
-/// half-plane (r to the right, z up).
-struct RingStack {
-  geometry::TriangleMesh mesh;
-  std::vector<std::uint32_t> first;  ///< index of ring i's vertex 0
-  std::vector<int> count;            ///< vertices of ring i
-  std::uint32_t Vertex(int ring, int k) const;  ///< k taken modulo count[ring]
-};
-
-/// position(ring, k) gives ring `ring`'s vertex k. skip(strip, k), when given, omits cell
-/// k (between vertices k and k+1) of the strip between rings `strip` and `strip + 1`;
-/// only allowed where both rings have the same count (the caller fills the hole).
-RingStack BuildRingStack(const std::vector<int>& count,
-                         const std::function<Eigen::Vector3d(int ring, int k)>& position,
-                         const std::function<bool(int strip, int k)>& skip = {});
-
-/// Vertex counts for rings of relative size `scale` (1 = the largest ring, 0 = a pole):
-/// `segments` halved as long as the circumferential spacing stays below 1.4 times that
-/// of the largest ring (down to 6 or 8), neighbours differing at most by a factor 2.
-std::vector<int> RingCounts(const std::vector<double>& scale, int segments);
-
 /// Revolves a profile polyline (r, z) that starts and ends on the axis and has the solid
 /// on its left (see RingStack). Preconditions checked by the caller (MakeRevolution).
-RingStack Revolve(const std::vector<Eigen::Vector2d>& profile_rz, int segments,
+geometry::RingStack Revolve(const std::vector<Eigen::Vector2d>& profile_rz, int segments,
                   const std::function<bool(int strip, int k)>& skip = {});
 
 /// Removes vertices no triangle uses (keeping the others' order) and renumbers.

@@ -170,7 +170,7 @@ TriangleMesh MakeMug(const MugParams& p) {
       if (strip >= blk.j0 && strip < blk.j1 && (k + K) % n < 2 * K) return true;
     return false;
   };
-  internal::RingStack cup = internal::Revolve(profile, n, skip);
+  geometry::RingStack cup = internal::Revolve(profile, n, skip);
   TriangleMesh& mesh = cup.mesh;
   for (int i = w0; i <= w1; ++i) DTGRASP_OBJECTS_CHECK(cup.count[i] == n);
 

@@ -9,6 +9,7 @@
 
 #include "objects/mesh_builders.h"
 #include "objects/procedural.h"
+#include "superquadric/superquadric.h"
 
 namespace dtgrasp::objects {
 
@@ -20,8 +21,6 @@ namespace {
 
 constexpr double kPi = 3.141592653589793238462643383280;
 
-double SignedPow(double v, double e) { return std::copysign(std::pow(std::abs(v), e), v); }
-
 // Unit icosahedron, counter-clockwise seen from outside.
 void Icosahedron(std::vector<Eigen::Vector3d>& v, std::vector<geometry::Triangle>& t) {
   const double p = 0.5 * (1.0 + std::sqrt(5.0));
@@ -31,40 +30,6 @@ void Icosahedron(std::vector<Eigen::Vector3d>& v, std::vector<geometry::Triangle
   t = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
        {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
        {3, 8, 9},  {4, 9, 5},  {2, 4, 11},  {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
-}
-
-// Parameters t_0 = 0 < ... < t_n = π/2 of a quarter curve c(t) (convex, from the +x axis
-// to the +y axis), spaced so that arc length weighted by 1 + sqrt(curvature x length) is
-// equal between them: even spacing on flat stretches, denser where the curve bends (the
-// polygon's area error goes with curvature x spacing^3). Compared with uniform t this
-// avoids long thin triangles along the flat sides of boxy superquadrics, at the same or
-// better volume accuracy.
-std::vector<double> QuarterCurveSamples(const std::function<Eigen::Vector2d(double)>& c, int n) {
-  constexpr int kFine = 4096;
-  std::vector<Eigen::Vector2d> p(kFine + 1);
-  for (int i = 0; i <= kFine; ++i) p[i] = c(0.5 * kPi * i / kFine);
-  double length = 0.0;
-  for (int i = 1; i <= kFine; ++i) length += (p[i] - p[i - 1]).norm();
-  std::vector<double> cum(kFine + 1, 0.0);
-  for (int i = 1; i <= kFine; ++i) {
-    double kappa = 0.0;  // discrete curvature at the segment's far end
-    if (i < kFine) {
-      const Eigen::Vector2d a = p[i] - p[i - 1], b = p[i + 1] - p[i];
-      const double l = 0.5 * (a.norm() + b.norm());
-      if (l > 0.0) kappa = std::abs(std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b))) / l;
-    }
-    cum[i] = cum[i - 1] + (p[i] - p[i - 1]).norm() * (1.0 + std::sqrt(kappa * length));
-  }
-  std::vector<double> t(n + 1, 0.0);
-  int j = 0;
-  for (int k = 1; k < n; ++k) {
-    const double target = cum[kFine] * k / n;
-    while (j < kFine - 1 && cum[j + 1] < target) ++j;
-    const double w = (target - cum[j]) / (cum[j + 1] - cum[j]);
-    t[k] = 0.5 * kPi * (j + w) / kFine;
-  }
-  t[n] = 0.5 * kPi;
-  return t;
 }
 
 }  // namespace
@@ -190,48 +155,7 @@ TriangleMesh MakeSuperquadric(double a1, double a2, double a3, double e1, double
   if (!(e1 >= 0.1 && e1 <= 2.0)) ThrowBadParameter(kWhat, "e1", e1, "in [0.1, 2]");
   if (!(e2 >= 0.1 && e2 <= 2.0)) ThrowBadParameter(kWhat, "e2", e2, "in [0.1, 2]");
   internal::RequireSegments(kWhat, "resolution", resolution, 16);
-  const int Q = resolution / 4;  // samples per quarter turn of longitude and per half latitude
-  const int J = resolution / 2;  // latitude steps, pole to pole
-  // Latitude from the equator up, and longitude over the first quadrant, each sampled
-  // along its quarter profile curve; the other quadrants are mirror images.
-  const std::vector<double> eta = QuarterCurveSamples(
-      [&](double t) -> Eigen::Vector2d {
-        return {0.5 * (a1 + a2) * std::pow(std::cos(t), e1), a3 * std::pow(std::sin(t), e1)};
-      },
-      Q);
-  const std::vector<double> omega = QuarterCurveSamples(
-      [&](double t) -> Eigen::Vector2d { return {a1 * std::pow(std::cos(t), e2), a2 * std::pow(std::sin(t), e2)}; },
-      Q);
-  // (cos, sin) of latitude j (0 = south pole, J = north pole) and of longitude i of the
-  // full equator ring (0..resolution-1); exact on the axes.
-  const auto cs = [](const std::vector<double>& q, int i) -> Eigen::Vector2d {
-    if (i == 0) return {1.0, 0.0};
-    if (i == static_cast<int>(q.size()) - 1) return {0.0, 1.0};
-    return {std::cos(q[i]), std::sin(q[i])};
-  };
-  const auto latitude = [&](int j) -> Eigen::Vector2d {
-    const Eigen::Vector2d c = cs(eta, std::abs(j - J / 2));
-    return {c.x(), j < J / 2 ? -c.y() : c.y()};
-  };
-  const auto longitude = [&](int i) -> Eigen::Vector2d {
-    const int quadrant = i / Q, r = i % Q;
-    switch (quadrant) {
-      case 0: return cs(omega, r);
-      case 1: { const Eigen::Vector2d c = cs(omega, Q - r); return {-c.x(), c.y()}; }
-      case 2: { const Eigen::Vector2d c = cs(omega, r); return {-c.x(), -c.y()}; }
-      default: { const Eigen::Vector2d c = cs(omega, Q - r); return {c.x(), -c.y()}; }
-    }
-  };
-  std::vector<double> scale(J + 1, 0.0);
-  for (int j = 1; j < J; ++j) scale[j] = std::pow(latitude(j).x(), e1);
-  const std::vector<int> count = internal::RingCounts(scale, resolution);
-  return internal::BuildRingStack(count, [&](int j, int k) -> Eigen::Vector3d {
-           if (j == 0) return {0.0, 0.0, -a3};
-           if (j == J) return {0.0, 0.0, a3};
-           const Eigen::Vector2d h = latitude(j), w = longitude(k * (resolution / count[j]));
-           const double ce = SignedPow(h.x(), e1);
-           return {a1 * ce * SignedPow(w.x(), e2), a2 * ce * SignedPow(w.y(), e2), a3 * SignedPow(h.y(), e1)};
-         }).mesh;
+  return superquadric::MakeSurfaceMesh(Eigen::Vector3d(a1, a2, a3), e1, e2, resolution);
 }
 
 TriangleMesh MakeLBracket(double arm_x, double arm_z, double thickness, double width, double cell) {

@@ -6,8 +6,7 @@ add_library(dtgrasp_superquadric
 )
 add_library(dtgrasp::superquadric ALIAS dtgrasp_superquadric)
 target_include_directories(dtgrasp_superquadric PUBLIC ${PROJECT_SOURCE_DIR}/common)
-# objects: MakeSuperquadric meshes the surface (for pictures and as the sampling domain).
-# nanoflann (header-only, libnanoflann-dev) finds the distances between parts.
+# nanoflann (header-only, libnanoflann-dev) finds the distances between parts. The surface
+# mesh (for pictures and as the sampling domain) is built here, on geometry's ring stack.
 target_link_libraries(dtgrasp_superquadric
-  PUBLIC dtgrasp::geometry Eigen3::Eigen
-  PRIVATE dtgrasp::objects)
+  PUBLIC dtgrasp::geometry Eigen3::Eigen)

@@ -1,12 +1,13 @@
 #include "superquadric/superquadric.h"
 
 #include <cmath>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
 #include "geometry/sampling.h"
-#include "objects/procedural.h"
+#include "geometry/ring_stack.h"
 #include "superquadric/radial_distance.h"
 
 namespace dtgrasp::superquadric {
@@ -115,9 +116,106 @@ std::vector<SurfaceSample> SampleSurfaceRandom(const Superquadric& sq, std::size
   return samples;
 }
 
+namespace {
+
+constexpr double kPi = 3.141592653589793238462643383280;
+
+double SignedPow(double v, double e) { return std::copysign(std::pow(std::abs(v), e), v); }
+
+// Parameters t_0 = 0 < ... < t_n = π/2 of a quarter curve c(t) (convex, from the +x axis
+// to the +y axis), spaced so that arc length weighted by 1 + sqrt(curvature x length) is
+// equal between them: even spacing on flat stretches, denser where the curve bends (the
+// polygon's area error goes with curvature x spacing^3). Compared with uniform t this
+// avoids long thin triangles along the flat sides of boxy superquadrics, at the same or
+// better volume accuracy.
+std::vector<double> QuarterCurveSamples(const std::function<Eigen::Vector2d(double)>& c, int n) {
+  constexpr int kFine = 4096;
+  std::vector<Eigen::Vector2d> p(kFine + 1);
+  for (int i = 0; i <= kFine; ++i) p[i] = c(0.5 * kPi * i / kFine);
+  double length = 0.0;
+  for (int i = 1; i <= kFine; ++i) length += (p[i] - p[i - 1]).norm();
+  std::vector<double> cum(kFine + 1, 0.0);
+  for (int i = 1; i <= kFine; ++i) {
+    double kappa = 0.0;  // discrete curvature at the segment's far end
+    if (i < kFine) {
+      const Eigen::Vector2d a = p[i] - p[i - 1], b = p[i + 1] - p[i];
+      const double l = 0.5 * (a.norm() + b.norm());
+      if (l > 0.0) kappa = std::abs(std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b))) / l;
+    }
+    cum[i] = cum[i - 1] + (p[i] - p[i - 1]).norm() * (1.0 + std::sqrt(kappa * length));
+  }
+  std::vector<double> t(n + 1, 0.0);
+  int j = 0;
+  for (int k = 1; k < n; ++k) {
+    const double target = cum[kFine] * k / n;
+    while (j < kFine - 1 && cum[j + 1] < target) ++j;
+    const double w = (target - cum[j]) / (cum[j + 1] - cum[j]);
+    t[k] = 0.5 * kPi * (j + w) / kFine;
+  }
+  t[n] = 0.5 * kPi;
+  return t;
+}
+
+}  // namespace
+
+geometry::TriangleMesh MakeSurfaceMesh(const Eigen::Vector3d& a, double e1, double e2, int resolution) {
+  Superquadric shape;
+  shape.a = a;
+  shape.e1 = e1;
+  shape.e2 = e2;
+  shape.Validate();
+  if (resolution < 16 || resolution % 8 != 0) {
+    throw std::invalid_argument("superquadric mesh: resolution = " + std::to_string(resolution) +
+                                " must be a multiple of 8, >= 16");
+  }
+    const double a1 = a.x(), a2 = a.y(), a3 = a.z();
+  const int Q = resolution / 4;  // samples per quarter turn of longitude and per half latitude
+  const int J = resolution / 2;  // latitude steps, pole to pole
+  // Latitude from the equator up, and longitude over the first quadrant, each sampled
+  // along its quarter profile curve; the other quadrants are mirror images.
+  const std::vector<double> eta = QuarterCurveSamples(
+      [&](double t) -> Eigen::Vector2d {
+        return {0.5 * (a1 + a2) * std::pow(std::cos(t), e1), a3 * std::pow(std::sin(t), e1)};
+      },
+      Q);
+  const std::vector<double> omega = QuarterCurveSamples(
+      [&](double t) -> Eigen::Vector2d { return {a1 * std::pow(std::cos(t), e2), a2 * std::pow(std::sin(t), e2)}; },
+      Q);
+  // (cos, sin) of latitude j (0 = south pole, J = north pole) and of longitude i of the
+  // full equator ring (0..resolution-1); exact on the axes.
+  const auto cs = [](const std::vector<double>& q, int i) -> Eigen::Vector2d {
+    if (i == 0) return {1.0, 0.0};
+    if (i == static_cast<int>(q.size()) - 1) return {0.0, 1.0};
+    return {std::cos(q[i]), std::sin(q[i])};
+  };
+  const auto latitude = [&](int j) -> Eigen::Vector2d {
+    const Eigen::Vector2d c = cs(eta, std::abs(j - J / 2));
+    return {c.x(), j < J / 2 ? -c.y() : c.y()};
+  };
+  const auto longitude = [&](int i) -> Eigen::Vector2d {
+    const int quadrant = i / Q, r = i % Q;
+    switch (quadrant) {
+      case 0: return cs(omega, r);
+      case 1: { const Eigen::Vector2d c = cs(omega, Q - r); return {-c.x(), c.y()}; }
+      case 2: { const Eigen::Vector2d c = cs(omega, r); return {-c.x(), -c.y()}; }
+      default: { const Eigen::Vector2d c = cs(omega, Q - r); return {c.x(), -c.y()}; }
+    }
+  };
+  std::vector<double> scale(J + 1, 0.0);
+  for (int j = 1; j < J; ++j) scale[j] = std::pow(latitude(j).x(), e1);
+  const std::vector<int> count = geometry::RingCounts(scale, resolution);
+  return geometry::BuildRingStack(count, [&](int j, int k) -> Eigen::Vector3d {
+           if (j == 0) return {0.0, 0.0, -a3};
+           if (j == J) return {0.0, 0.0, a3};
+           const Eigen::Vector2d h = latitude(j), w = longitude(k * (resolution / count[j]));
+           const double ce = SignedPow(h.x(), e1);
+           return {a1 * ce * SignedPow(w.x(), e2), a2 * ce * SignedPow(w.y(), e2), a3 * SignedPow(h.y(), e1)};
+         }).mesh;
+}
+
 geometry::TriangleMesh MakeMesh(const Superquadric& sq, int resolution) {
   sq.Validate();
-  geometry::TriangleMesh mesh = objects::MakeSuperquadric(sq.a.x(), sq.a.y(), sq.a.z(), sq.e1, sq.e2, resolution);
+  geometry::TriangleMesh mesh = MakeSurfaceMesh(sq.a, sq.e1, sq.e2, resolution);
   geometry::Transform(mesh, Eigen::Affine3d(sq.X_OS.matrix()));
   return mesh;
 }

@@ -99,4 +99,8 @@ std::vector<SurfaceSample> SampleSurfaceRandom(const Superquadric& sq, std::size
 /// Throws std::invalid_argument for a bad superquadric or resolution.
 geometry::TriangleMesh MakeMesh(const Superquadric& sq, int resolution = 96);
 
+/// The same mesh in the superquadric's own frame S (centred, axes x_S y_S z_S), for
+/// semi-axes `a` (m) and exponents e1, e2. Throws std::invalid_argument as MakeMesh.
+geometry::TriangleMesh MakeSurfaceMesh(const Eigen::Vector3d& a, double e1, double e2, int resolution = 96);
+
 }  // namespace dtgrasp::superquadric

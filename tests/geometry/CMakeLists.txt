@@ -3,3 +3,4 @@ dtgrasp_add_test(NAME mass_properties_test SOURCES mass_properties_test.cpp LIBS
 dtgrasp_add_test(NAME sampling_test SOURCES sampling_test.cpp LIBS dtgrasp::geometry)
 dtgrasp_add_test(NAME mesh_io_test SOURCES mesh_io_test.cpp LIBS dtgrasp::geometry dtgrasp::objects)
 dtgrasp_add_test(NAME orientation_test SOURCES orientation_test.cpp LIBS dtgrasp::geometry dtgrasp::objects)
+dtgrasp_add_test(NAME ring_stack_test SOURCES ring_stack_test.cpp LIBS dtgrasp::geometry)
