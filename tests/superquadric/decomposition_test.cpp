@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -15,6 +16,8 @@
 #include "fixture/fixture.h"
 #include "geometry/mesh_io.h"
 #include "objects/procedural.h"
+#include "superquadric/fit.h"
+#include "superquadric/radial_distance.h"
 
 namespace dtgrasp::superquadric {
 namespace {
@@ -171,6 +174,62 @@ TEST(DecompositionTest, TreeInvariantsHoldOnEveryObject) {
   for (const char* file : {"OFF/Wuson.off", "OBJ/spider.obj"}) {
     const geometry::LoadedMesh loaded = geometry::LoadMesh(dtgrasp::testing::AssimpModels() / file);
     ExpectTreeInvariants(Timed(loaded.mesh, file), 6, file);
+  }
+}
+
+// The merge phase merges the neighbouring pair whose union fits best. For the last n - 1
+// merges (the tree's levels) every pair of the parts alive is a candidate (n - 1 <= k),
+// so each can be checked against every alternative: the union scores are recomputed
+// here from the public fit (the merge's subset of at most max_fit_points, squared radial
+// distances of all the union's points over the object's diagonal squared). A bound that
+// skips pairs (the old "a union fits no better than its parts") fails this on the sphere
+// (seed 1 at levels 3-6, seed 2 at level 4).
+double UnionScore(const DecompositionTree& tree, const std::vector<std::uint32_t>& idx,
+                  const DecompositionConfig& config) {
+  const std::size_t m = std::min(idx.size(), config.max_fit_points);
+  std::vector<Eigen::Vector3d> subset(m);
+  for (std::size_t i = 0; i < m; ++i) subset[i] = tree.points[idx[i * idx.size() / m]];
+  const Superquadric sq = FitSuperquadric(subset, config.fit).superquadric;
+  const Eigen::Isometry3d X_SO = sq.X_OS.inverse(Eigen::Isometry);
+  double sum = 0.0;
+  for (std::uint32_t i : idx) {
+    const double r = internal::EvaluateRadial(X_SO * tree.points[i], sq.a, sq.e1, sq.e2).r;
+    sum += r * r;
+  }
+  return sum / (tree.object_diagonal * tree.object_diagonal);
+}
+
+TEST(DecompositionTest, EachMergeOfTheTreeIsTheBestPairOfItsLevel) {
+  for (const char* name : {"mug", "sphere", "superquadric", "bottle"}) {
+    for (std::uint64_t seed : {1, 2}) {
+      DecompositionConfig config;
+      config.seed = seed;
+      ASSERT_GE(config.neighbours, config.leaves - 1);
+      const DecompositionTree tree = DecomposeMesh(objects::MakeObject(name), config);
+      for (int level = 3; level <= tree.levels(); ++level) {
+        // The parts alive before the merge that made level - 1 out of level.
+        const std::vector<int> parts = tree.PartsAtLevel(level);
+        const std::vector<int> merged = tree.NodesOfLevel(level);
+        double chosen = 0.0, best_other = std::numeric_limits<double>::infinity();
+        for (std::size_t i = 0; i < parts.size(); ++i) {
+          for (std::size_t j = i + 1; j < parts.size(); ++j) {
+            std::vector<std::uint32_t> idx;
+            const auto& a = tree.nodes[static_cast<std::size_t>(parts[i])].point_indices;
+            const auto& b = tree.nodes[static_cast<std::size_t>(parts[j])].point_indices;
+            std::set_union(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(idx));
+            const double score = UnionScore(tree, idx, config);
+            const bool is_merged = (parts[i] == merged[0] && parts[j] == merged[1]) ||
+                                   (parts[i] == merged[1] && parts[j] == merged[0]);
+            if (is_merged) {
+              chosen = score;
+            } else {
+              best_other = std::min(best_other, score);
+            }
+          }
+        }
+        EXPECT_LE(chosen, best_other * (1.0 + 1e-9)) << name << " seed " << seed << " level " << level;
+      }
+    }
   }
 }
 
