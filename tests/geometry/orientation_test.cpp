@@ -1,5 +1,9 @@
 #include "geometry/orientation.h"
 
+#include <array>
+#include <cstdint>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "fixture/fixture.h"
@@ -150,6 +154,91 @@ TEST(OrientationTest, IntersectingShellsAreNotNested) {
   Reverse(two);
   EXPECT_EQ(OrientOutward(two), 24u);
   EXPECT_EQ(two.triangles, outward.triangles);
+}
+
+TEST(OrientationTest, AShellPokingOutByALittleIsNotNested) {
+  // A finely meshed ball (5120 triangles) that pokes 1 mm out of a box's face: about 2.5%
+  // of it is outside, so sampling some of its triangles can miss that; every vertex counts.
+  TriangleMesh two = BoxMesh({0, 0, 0}, {0.1, 0.1, 0.1});
+  Append(two, Translated(objects::MakeSphere(0.02, 4), {0.081, 0.05, 0.05}));
+  const TriangleMesh outward = two;
+  EXPECT_EQ(OrientOutward(two), 0u);
+  EXPECT_EQ(two.triangles, outward.triangles);
+}
+
+// An L-shaped prism (60 x 60 cm, a 30 x 30 cm notch cut out, 10 cm tall) and a box that
+// overlaps it with one corner in the notch. The box's bottom is split into 30 x 30 cells
+// over the part inside the L, with few, large triangles reaching into the notch: most of
+// its triangles lie inside the L, but it is not enclosed.
+TriangleMesh LWithAnOverlappingBox() {
+  TriangleMesh m;
+  auto add = [&m](double x, double y, double z) {
+    m.vertices.emplace_back(x, y, z);
+    return static_cast<std::uint32_t>(m.vertices.size() - 1);
+  };
+  const double poly[6][2] = {{0, 0}, {0.6, 0}, {0.6, 0.3}, {0.3, 0.3}, {0.3, 0.6}, {0, 0.6}};
+  std::uint32_t b[6], t[6];
+  for (int i = 0; i < 6; ++i) b[i] = add(poly[i][0], poly[i][1], 0.0);
+  for (int i = 0; i < 6; ++i) t[i] = add(poly[i][0], poly[i][1], 0.1);
+  for (const auto& c : {std::array<int, 3>{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 5}}) {
+    m.triangles.push_back({b[c[0]], b[c[2]], b[c[1]]});
+    m.triangles.push_back({t[c[0]], t[c[1]], t[c[2]]});
+  }
+  for (int i = 0; i < 6; ++i) {
+    const int j = (i + 1) % 6;
+    m.triangles.push_back({b[i], b[j], t[j]});
+    m.triangles.push_back({b[i], t[j], t[i]});
+  }
+  const int n = 30;
+  const double x0 = 0.03, x1 = 0.45, z0 = 0.02, z1 = 0.08;
+  std::vector<double> cs;
+  for (int i = 0; i < n; ++i) cs.push_back(x0 + (0.299 - x0) * i / (n - 1));
+  cs.push_back(x1);
+  std::vector<std::vector<std::uint32_t>> g(n + 1, std::vector<std::uint32_t>(n + 1));
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) g[i][j] = add(cs[i], cs[j], z0);
+  const std::uint32_t t00 = add(x0, x0, z1), t10 = add(x1, x0, z1), t11 = add(x1, x1, z1), t01 = add(x0, x1, z1);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      m.triangles.push_back({g[i][j], g[i + 1][j + 1], g[i + 1][j]});
+      m.triangles.push_back({g[i][j], g[i][j + 1], g[i + 1][j + 1]});
+    }
+  m.triangles.push_back({t00, t10, t11});
+  m.triangles.push_back({t00, t11, t01});
+  for (int i = 0; i < n; ++i) m.triangles.push_back({g[i][0], g[i + 1][0], t00});
+  m.triangles.push_back({g[n][0], t10, t00});
+  for (int j = 0; j < n; ++j) m.triangles.push_back({g[n][j], g[n][j + 1], t10});
+  m.triangles.push_back({g[n][n], t11, t10});
+  for (int i = n; i > 0; --i) m.triangles.push_back({g[i][n], g[i - 1][n], t11});
+  m.triangles.push_back({g[0][n], t01, t11});
+  for (int j = n; j > 0; --j) m.triangles.push_back({g[0][j], g[0][j - 1], t01});
+  m.triangles.push_back({g[0][0], t00, t01});
+  return m;
+}
+
+TEST(OrientationTest, AShellReachingIntoANotchWithFewTrianglesIsNotNested) {
+  TriangleMesh mesh = LWithAnOverlappingBox();
+  ASSERT_TRUE(AnalyzeTopology(mesh).Watertight());
+  const TriangleMesh outward = mesh;
+  EXPECT_EQ(OrientOutward(mesh), 0u);
+  EXPECT_EQ(mesh.triangles, outward.triangles);
+}
+
+TEST(OrientationTest, ManyCavitiesInAFineShellAreAllTurnedInward) {
+  // 1000 small cube cavities in a 20k-triangle ball: nesting is decided per cavity from
+  // its 8 vertices, each a walk of one grid cell of the ball (no all-pairs of triangles).
+  TriangleMesh mesh = objects::MakeSphere(0.1, 5);
+  const std::size_t ball = mesh.triangles.size();
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j)
+      for (int k = 0; k < 10; ++k) {
+        const Eigen::Vector3d lo(-0.05 + 0.01 * i, -0.05 + 0.01 * j, -0.05 + 0.01 * k);
+        Append(mesh, BoxMesh(lo, lo + Eigen::Vector3d(0.005, 0.005, 0.005)));  // wound outward
+      }
+  EXPECT_EQ(OrientOutward(mesh), mesh.triangles.size() - ball);  // every cavity turned inward
+  const MassProperties mp = Mass(mesh);
+  EXPECT_FALSE(mp.inverted);
+  EXPECT_NEAR(mp.volume, Mass(objects::MakeSphere(0.1, 5)).volume - 1000 * 1.25e-7, 1e-12);
 }
 
 }  // namespace
