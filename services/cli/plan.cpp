@@ -81,11 +81,15 @@ void PrintGrasps(const planner::PlanResult& result, const planner::PlannerConfig
     // The budget cut the last round planned short or ended where later rounds were due.
     const std::size_t rounds =
         config.mode == planner::Mode::kLevel ? 1 : static_cast<std::size_t>(config.decomposition.leaves);
-    out << "simulation budget of " << config.max_simulations << " reached (--budget): "
-        << s.generated - s.simulated << " candidates of level " << s.levels.back().level
-        << " not simulated";
+    const std::size_t skipped = s.generated - s.simulated;
+    out << "simulation budget of " << config.max_simulations << " reached (--budget)";
+    if (skipped > 0) {
+      out << ": " << skipped << (skipped == 1 ? " candidate" : " candidates") << " of level "
+          << s.levels.back().level << " not simulated";
+    }
     if (s.levels.size() < rounds) {
-      out << ", level" << (s.levels.size() + 1 == rounds ? " " : "s ") << s.levels.size() + 1;
+      out << (skipped > 0 ? ", " : ": ");
+      out << "level" << (s.levels.size() + 1 == rounds ? " " : "s ") << s.levels.size() + 1;
       if (s.levels.size() + 1 < rounds) out << "-" << rounds;
       out << " not planned";
     }
@@ -159,6 +163,13 @@ void RegisterPlan(CLI::App& app) {
   cmd->add_option("--mode", opts->mode, "greedy (stop at the first level reaching the threshold), full (all 2n-1 "
                                         "nodes) or level=K (the K-part decomposition only)")
       ->default_val("greedy");
+  // A count (size_t) would take "-1" as 2^64 - 1, i.e. no limit, silently.
+  const CLI::Validator kCount(
+      [](std::string& text) -> std::string {
+        const auto first = text.find_first_not_of(" \t");
+        return first != std::string::npos && text[first] == '-' ? "must be 0 or more, got " + text : "";
+      },
+      "COUNT >= 0");
   cmd->add_option("--threshold", c.threshold, "ε of a stable grasp (and greedy's stop)")->default_val(0.1);
   cmd->add_option("--top", c.top, "Distinct grasps to report")->default_val(10);
   cmd->add_option("--threads", c.threads,
@@ -168,10 +179,12 @@ void RegisterPlan(CLI::App& app) {
       ->default_val(0);
   cmd->add_option("--budget", c.max_simulations,
                   "Stop after this many simulations in all (the first in planning order); 0: no limit")
+      ->check(kCount)
       ->default_val(0);
   cmd->add_option("--max-candidates", c.max_candidates,
                   "Refuse a level with more candidates than this (an object far larger than the hand); "
                   "0: no cap")
+      ->check(kCount)
       ->default_val(c.max_candidates);
   cmd->add_flag("--force", opts->force,
                 "Plan even on an object far outside the hand's scale (over 10 times its span or under "

@@ -306,6 +306,19 @@ TEST(CliTest, PlanWarnsOnALargeObjectAndReportsTheBudget) {
   EXPECT_EQ(free.out.find("budget"), std::string::npos) << free.out;
 }
 
+// --budget and --max-candidates are counts: a negative one wrapped to 2^64 - 1 (no limit,
+// silently, and recorded so in grasps.json).
+TEST(CliTest, PlanRefusesNegativeCounts) {
+  TempDir dir;
+  const fs::path mesh = dir / "box.stl";
+  ASSERT_EQ(RunCommand(kCli + " make-object box -o " + Quote(mesh.string())).exit_code, 0);
+  for (const std::string option : {"--budget", "--max-candidates"}) {
+    const auto r = RunCommand(kCli + " plan " + Quote(mesh.string()) + " --no-cache " + option + " -1");
+    EXPECT_EQ(r.exit_code, 2) << option << ": " << r.err;
+    EXPECT_NE(r.err.find(option), std::string::npos) << r.err;
+  }
+}
+
 // 400 threads used to abort the process (std::terminate from a thread that could not be
 // created) and 300 took 12.6 s for 17 simulations.
 TEST(CliTest, PlanBoundsTheThreads) {
