@@ -206,23 +206,44 @@ PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTre
                       : std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, kMaxThreads);
   internal::WorkerPool pool(model, stats.threads);
 
-  std::mutex progress_mutex;
-  PlanProgress report;
-  report.rounds = static_cast<int>(rounds.size());
-  for (std::size_t r = 0; r < rounds.size(); ++r) {
-    const auto t_round = Clock::now();
-    LevelStats level;
+  // Each round's nodes (ascending) and candidates. Outside greedy every round runs (up to
+  // the budget), so those are made first: a round over the cap is refused before anything
+  // is simulated. Greedy makes a round's only when it comes to it (it may stop before).
+  std::vector<LevelStats> planned(rounds.size());
+  std::vector<std::vector<Candidate>> prepared(rounds.size());
+  std::vector<bool> is_prepared(rounds.size(), false);
+  const auto prepare = [&](std::size_t r) {
+    is_prepared[r] = true;
+    LevelStats& level = planned[r];
     level.level = rounds[r].level;
     level.nodes = rounds[r].nodes;
     std::sort(level.nodes.begin(), level.nodes.end());
     for (int node : level.nodes) {
       if (tree.nodes[static_cast<std::size_t>(node)].fit_status == superquadric::FitStatus::kFlat) ++level.flat_nodes;
     }
-    std::vector<Candidate> candidates = NodeCandidates(tree, level.nodes, settings, config.candidates);
-    level.generated = candidates.size();
-    if (config.max_candidates > 0 && candidates.size() > config.max_candidates) {
+    prepared[r] = NodeCandidates(tree, level.nodes, settings, config.candidates);
+    level.generated = prepared[r].size();
+    if (config.max_candidates > 0 && level.generated > config.max_candidates) {
       throw CandidateLimitError(CandidateLimitMessage(level, config));
     }
+  };
+  if (config.mode != Mode::kGreedy) {
+    std::size_t before = 0;  // candidates of the rounds before r
+    for (std::size_t r = 0; r < rounds.size(); ++r) {
+      if (config.max_simulations > 0 && before >= config.max_simulations) break;  // never reached
+      prepare(r);
+      before += planned[r].generated;
+    }
+  }
+
+  std::mutex progress_mutex;
+  PlanProgress report;
+  report.rounds = static_cast<int>(rounds.size());
+  for (std::size_t r = 0; r < rounds.size(); ++r) {
+    const auto t_round = Clock::now();
+    if (!is_prepared[r]) prepare(r);
+    LevelStats level = std::move(planned[r]);
+    std::vector<Candidate> candidates = std::move(prepared[r]);
     std::size_t count = candidates.size();
     bool budget_spent = false;  // the budget ends with this round
     if (config.max_simulations > 0) {

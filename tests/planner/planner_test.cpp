@@ -353,6 +353,30 @@ TEST(PlannerTest, ARoundOverTheCandidateCapIsRefusedBeforeSimulating) {
   EXPECT_GT(PlannerConfig{}.max_candidates, 10 * count);
 }
 
+// Outside greedy every round runs, so a later round over the cap is refused before the
+// first is simulated (it used to simulate level 1, then fail at level 2 with nothing to
+// show); a budget that ends before that round lets the plan run.
+TEST(PlannerTest, FullRefusesALaterRoundOverTheCapBeforeSimulatingAny) {
+  const Scene& scene = GetScene("mug");
+  PlannerConfig c = TestConfig(Mode::kFull);
+  std::vector<std::size_t> count(static_cast<std::size_t>(scene.tree.levels()) + 1, 0);
+  for (int level = 1; level <= scene.tree.levels(); ++level) {
+    count[static_cast<std::size_t>(level)] =
+        NodeCandidates(scene.tree, scene.tree.NodesOfLevel(level), scene.model->hand().settings(), c.candidates).size();
+  }
+  const auto largest = std::max_element(count.begin() + 2, count.end());
+  ASSERT_GT(*largest, count[1]);  // some later round has more candidates than the root's
+  c.max_candidates = *largest - 1;
+  int simulated = 0;
+  EXPECT_THROW(Plan(*scene.model, scene.tree, c, [&](const PlanProgress& p) { simulated += static_cast<int>(p.done); }),
+               CandidateLimitError);
+  EXPECT_EQ(simulated, 0);
+  c.max_simulations = count[1];  // the budget ends with level 1: the big round never comes
+  const PlanResult cut = Plan(*scene.model, scene.tree, c);
+  EXPECT_EQ(cut.stats.simulated, count[1]);
+  EXPECT_EQ(cut.stats.levels.size(), 1u);
+}
+
 TEST(PlannerTest, ObjectsFarOutsideTheHandsScaleAreRecognised) {
   const hand::HandModel& hand = *Barrett();
   const double span = hand::HandSpan(hand);
