@@ -1,8 +1,12 @@
 #include "geometry/summary.h"
 
+#include <algorithm>
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 #include <utility>
+
+#include "geometry/orientation.h"
 
 namespace dtgrasp::geometry {
 
@@ -58,6 +62,25 @@ MeshSummary Summarize(const LoadedMesh& loaded, const std::string& source, Lengt
     s.warnings.push_back(w.str());
   }
   if (s.mass.inverted) s.warnings.push_back("the triangles face inward (the winding is flipped); normals are reversed");
+  {
+    // The simulation orients the winding first (OrientOutward): say when that changes the
+    // mass properties ε is computed with (a cavity wound outward, mixed winding), so the
+    // two never disagree without a word.
+    TriangleMesh oriented = loaded.mesh;
+    if (OrientOutward(oriented) > 0) {
+      const MassProperties sim = ComputeMassProperties(oriented, AnalyzeTopology(oriented));
+      const double size = s.bounds.diagonal().norm();
+      if (std::abs(sim.volume - s.mass.volume) > 1e-9 * std::max(sim.volume, s.mass.volume) ||
+          (sim.p_OCm - s.mass.p_OCm).norm() > 1e-9 * size) {
+        std::ostringstream w;
+        w << "the simulation orients the winding first (nested closed shells as cavities, parts wound inside "
+             "out turned outward); then the volume is "
+          << sim.volume << " m^3 and the centre of mass (" << sim.p_OCm.x() << ", " << sim.p_OCm.y() << ", "
+          << sim.p_OCm.z() << ") m, the values ε uses";
+        s.warnings.push_back(w.str());
+      }
+    }
+  }
   if (s.topology.components > 1) {
     s.warnings.push_back("the mesh has " + std::to_string(s.topology.components) + " separate components");
   }

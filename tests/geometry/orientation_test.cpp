@@ -2,6 +2,8 @@
 
 #include <array>
 #include <cstdint>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -9,6 +11,7 @@
 #include "fixture/fixture.h"
 #include "geometry/mass_properties.h"
 #include "geometry/mesh_io.h"
+#include "geometry/summary.h"
 #include "geometry/test_meshes.h"
 #include "geometry/topology.h"
 #include "objects/procedural.h"
@@ -239,6 +242,28 @@ TEST(OrientationTest, ManyCavitiesInAFineShellAreAllTurnedInward) {
   const MassProperties mp = Mass(mesh);
   EXPECT_FALSE(mp.inverted);
   EXPECT_NEAR(mp.volume, Mass(objects::MakeSphere(0.1, 5)).volume - 1000 * 1.25e-7, 1e-12);
+}
+
+// inspect reports the file as wound; when the simulation's orientation changes the mass
+// properties ε uses (a cavity wound outward), it says so and gives the simulation's values.
+TEST(OrientationTest, TheSummarySaysWhenTheSimulationsMassPropertiesDiffer) {
+  const auto note = [](const TriangleMesh& mesh) -> std::string {
+    LoadedMesh loaded;
+    loaded.mesh = mesh;
+    for (const std::string& w : Summarize(loaded, "test", LengthUnit::kMetre).warnings)
+      if (w.find("the simulation orients the winding first") != std::string::npos) return w;
+    return "";
+  };
+  TriangleMesh both_out = objects::MakeSphere(0.05, 3);
+  Append(both_out, Translated(objects::MakeSphere(0.03, 3), {0.01, 0, 0}));
+  const std::string w = note(both_out);
+  std::ostringstream volume;
+  volume << Mass(HollowBall()).volume;
+  EXPECT_NE(w.find("the volume is " + volume.str() + " m^3"), std::string::npos) << w;
+  EXPECT_EQ(note(HollowBall()), "");  // correctly wound: the file's values are the simulation's
+  TriangleMesh inside_out = objects::MakeSphere(0.05, 3);
+  Reverse(inside_out);
+  EXPECT_EQ(note(inside_out), "");  // the file's mass properties are already those of the solid
 }
 
 }  // namespace
