@@ -41,19 +41,21 @@ void WorkerPool::Run(std::size_t count, const Job& job) { RunBatch(count, &job, 
 
 void WorkerPool::Run(std::size_t count, const PlainJob& job) { RunBatch(count, nullptr, &job); }
 
+void WorkerPool::RunOne(std::optional<sim::SimData>& data, const Job* job, const PlainJob* plain, std::size_t i) {
+  if (plain != nullptr) {
+    (*plain)(i);
+    return;
+  }
+  if (!data) {
+    data.emplace(model_);
+    ++data_built_;
+  }
+  (*job)(*data, i);
+}
+
 void WorkerPool::RunBatch(std::size_t count, const Job* job, const PlainJob* plain) {
   if (workers_.empty()) {
-    for (std::size_t i = 0; i < count; ++i) {
-      if (plain != nullptr) {
-        (*plain)(i);
-        continue;
-      }
-      if (!local_) {
-        local_.emplace(model_);
-        ++data_built_;
-      }
-      (*job)(*local_, i);
-    }
+    for (std::size_t i = 0; i < count; ++i) RunOne(local_, job, plain, i);
     return;
   }
   std::unique_lock<std::mutex> lock(mutex_);
@@ -85,17 +87,7 @@ void WorkerPool::Work() {
     lock.unlock();
     std::exception_ptr error;
     try {
-      for (std::size_t i; !abort_.load() && (i = next_.fetch_add(1)) < count_;) {
-        if (plain != nullptr) {
-          (*plain)(i);
-          continue;
-        }
-        if (!data) {
-          data.emplace(model_);
-          ++data_built_;
-        }
-        (*job)(*data, i);
-      }
+      for (std::size_t i; !abort_.load() && (i = next_.fetch_add(1)) < count_;) RunOne(data, job, plain, i);
     } catch (...) {
       error = std::current_exception();
     }

@@ -52,6 +52,8 @@ class WorkerPool {
 
  private:
   void RunBatch(std::size_t count, const Job* job, const PlainJob* plain);
+  /// Job i: the plain job, or the job on `data` (the running thread's; built on first use).
+  void RunOne(std::optional<sim::SimData>& data, const Job* job, const PlainJob* plain, std::size_t i);
   void Work();
   void StopAndJoin();
 
