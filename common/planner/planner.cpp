@@ -2,18 +2,17 @@
 
 #include <algorithm>
 #include <charconv>
-#include <chrono>
-#include <limits>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 
+#include "math/clock.h"
+#include "math/errors.h"
 #include "math/ranges.h"
 #include "planner/worker_pool.h"
 #include "quality/quality.h"
-#include "math/errors.h"
-#include "math/clock.h"
 
 namespace dtgrasp::planner {
 
@@ -209,20 +208,22 @@ PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTre
   // Each round's nodes (ascending) and candidates. Outside greedy every round runs (up to
   // the budget), so those are made first: a round over the cap is refused before anything
   // is simulated. Greedy makes a round's only when it comes to it (it may stop before).
-  std::vector<LevelStats> planned(rounds.size());
-  std::vector<std::vector<Candidate>> prepared(rounds.size());
-  std::vector<bool> is_prepared(rounds.size(), false);
+  struct Prepared {
+    LevelStats level;  // level, nodes, generated, flat_nodes
+    std::vector<Candidate> candidates;
+  };
+  std::vector<std::optional<Prepared>> prepared(rounds.size());
   const auto prepare = [&](std::size_t r) {
-    is_prepared[r] = true;
-    LevelStats& level = planned[r];
+    Prepared& p = prepared[r].emplace();
+    LevelStats& level = p.level;
     level.level = rounds[r].level;
     level.nodes = rounds[r].nodes;
     std::sort(level.nodes.begin(), level.nodes.end());
     for (int node : level.nodes) {
       if (tree.nodes[static_cast<std::size_t>(node)].fit_status == superquadric::FitStatus::kFlat) ++level.flat_nodes;
     }
-    prepared[r] = NodeCandidates(tree, level.nodes, settings, config.candidates);
-    level.generated = prepared[r].size();
+    p.candidates = NodeCandidates(tree, level.nodes, settings, config.candidates);
+    level.generated = p.candidates.size();
     if (config.max_candidates > 0 && level.generated > config.max_candidates) {
       throw CandidateLimitError(CandidateLimitMessage(level, config));
     }
@@ -232,7 +233,7 @@ PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTre
     for (std::size_t r = 0; r < rounds.size(); ++r) {
       if (config.max_simulations > 0 && before >= config.max_simulations) break;  // never reached
       prepare(r);
-      before += planned[r].generated;
+      before += prepared[r]->level.generated;
     }
   }
 
@@ -241,9 +242,9 @@ PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTre
   report.rounds = static_cast<int>(rounds.size());
   for (std::size_t r = 0; r < rounds.size(); ++r) {
     const auto t_round = Clock::now();
-    if (!is_prepared[r]) prepare(r);
-    LevelStats level = std::move(planned[r]);
-    std::vector<Candidate> candidates = std::move(prepared[r]);
+    if (!prepared[r]) prepare(r);
+    LevelStats level = std::move(prepared[r]->level);
+    std::vector<Candidate> candidates = std::move(prepared[r]->candidates);
     std::size_t count = candidates.size();
     bool budget_spent = false;  // the budget ends with this round
     if (config.max_simulations > 0) {
