@@ -82,11 +82,13 @@ void RegisterDecompose(CLI::App& app) {
       ->check(CLI::IsMember({"m", "cm", "mm", "in"}))
       ->default_val("m");
   cmd->add_option("--leaves", opts->config.leaves, "n: leaves of the tree (2n - 1 nodes)")->default_val(6);
-  cmd->add_option("--points", opts->config.sample_points, "Surface points to sample and decompose")->default_val(3000);
+  cmd->add_option("--points", opts->config.sample_points, "Surface points to sample and decompose")
+      ->check(Unsigned())
+      ->default_val(3000);
   cmd->add_option("--split-threshold", opts->config.split_threshold,
                   "Split parts whose RMS fit error exceeds this fraction of the object's diagonal")
       ->default_val(opts->config.split_threshold);
-  cmd->add_option("--seed", opts->config.seed, "Seed of the surface sampling")->default_val(1);
+  cmd->add_option("--seed", opts->config.seed, "Seed of the surface sampling")->check(Unsigned())->default_val(1);
   cmd->add_option("-o,--output", opts->output,
                   "Directory for tree.json, object.glb and level_K.glb (the superquadrics of each level)");
   cmd->add_option("--cache", opts->cache_dir, "Decomposition cache directory (default: $DTGRASP_CACHE_DIR, "

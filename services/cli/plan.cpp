@@ -163,13 +163,6 @@ void RegisterPlan(CLI::App& app) {
   cmd->add_option("--mode", opts->mode, "greedy (stop at the first level reaching the threshold), full (all 2n-1 "
                                         "nodes) or level=K (the K-part decomposition only)")
       ->default_val("greedy");
-  // A count (size_t) would take "-1" as 2^64 - 1, i.e. no limit, silently.
-  const CLI::Validator kCount(
-      [](std::string& text) -> std::string {
-        const auto first = text.find_first_not_of(" \t");
-        return first != std::string::npos && text[first] == '-' ? "must be 0 or more, got " + text : "";
-      },
-      "COUNT >= 0");
   cmd->add_option("--threshold", c.threshold, "ε of a stable grasp (and greedy's stop)")->default_val(0.1);
   cmd->add_option("--top", c.top, "Distinct grasps to report")->default_val(10);
   cmd->add_option("--threads", c.threads,
@@ -179,12 +172,12 @@ void RegisterPlan(CLI::App& app) {
       ->default_val(0);
   cmd->add_option("--budget", c.max_simulations,
                   "Stop after this many simulations in all (the first in planning order); 0: no limit")
-      ->check(kCount)
+      ->check(Unsigned())
       ->default_val(0);
   cmd->add_option("--max-candidates", c.max_candidates,
                   "Refuse a level with more candidates than this (an object far larger than the hand); "
                   "0: no cap")
-      ->check(kCount)
+      ->check(Unsigned())
       ->default_val(c.max_candidates);
   cmd->add_flag("--force", opts->force,
                 "Plan even on an object far outside the hand's scale (over 10 times its span or under "
@@ -195,8 +188,9 @@ void RegisterPlan(CLI::App& app) {
       ->default_val(c.candidates.standoff);
   cmd->add_option("--mu", c.simulation.mu, "Friction coefficient (rubber on plastic: 1.0)")->default_val(1.0);
   cmd->add_option("--points", c.decomposition.sample_points, "Surface points for the decomposition")
+      ->check(Unsigned())
       ->default_val(c.decomposition.sample_points);
-  cmd->add_option("--seed", c.decomposition.seed, "Seed of the surface sampling")->default_val(1);
+  cmd->add_option("--seed", c.decomposition.seed, "Seed of the surface sampling")->check(Unsigned())->default_val(1);
   cmd->add_option("--hand", opts->hand, "Hand grasp config (YAML); default the Barrett hand");
   cmd->add_option("-o,--output", opts->output, "Directory for grasps.json, grasps.pb and scene.glb");
   cmd->add_option("--cache", opts->cache_dir, "Decomposition cache directory");

@@ -8,13 +8,25 @@
 #include <stdexcept>
 #include <string>
 
+#include <CLI/CLI.hpp>
+
 #include "archive/archive.h"
 #include "cache/cache.h"
 #include "cache/decomposition_cache.h"
-#include "archive/tree.h"
 #include "hand/hand_model.h"
 
 namespace dtgrasp::cli {
+
+/// For options read into unsigned fields (counts, seeds): CLI11 would take "-1" as
+/// 2^64 - 1 (for --budget: no limit), silently. A leading minus is a usage error.
+inline CLI::Validator Unsigned() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const auto first = text.find_first_not_of(" \t");
+        return first != std::string::npos && text[first] == '-' ? "must be 0 or more, got " + text : "";
+      },
+      "UINT");
+}
 
 /// One line on stderr, "dtgrasp: warning: ...": the command goes on.
 inline void Warn(const std::string& message) { std::cerr << "dtgrasp: warning: " << message << "\n"; }

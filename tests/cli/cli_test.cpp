@@ -306,16 +306,21 @@ TEST(CliTest, PlanWarnsOnALargeObjectAndReportsTheBudget) {
   EXPECT_EQ(free.out.find("budget"), std::string::npos) << free.out;
 }
 
-// --budget and --max-candidates are counts: a negative one wrapped to 2^64 - 1 (no limit,
-// silently, and recorded so in grasps.json).
-TEST(CliTest, PlanRefusesNegativeCounts) {
+// Counts and seeds are unsigned: a negative one wrapped to 2^64 - 1 (--budget: no limit,
+// silently, and recorded so in grasps.json; --seed: another seed, silently).
+TEST(CliTest, PlanAndDecomposeRefuseNegativeCounts) {
   TempDir dir;
   const fs::path mesh = dir / "box.stl";
   ASSERT_EQ(RunCommand(kCli + " make-object box -o " + Quote(mesh.string())).exit_code, 0);
-  for (const std::string option : {"--budget", "--max-candidates"}) {
+  for (const std::string option : {"--budget", "--max-candidates", "--points", "--seed"}) {
     const auto r = RunCommand(kCli + " plan " + Quote(mesh.string()) + " --no-cache " + option + " -1");
     EXPECT_EQ(r.exit_code, 2) << option << ": " << r.err;
-    EXPECT_NE(r.err.find(option), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(option + ": must be 0 or more, got -1"), std::string::npos) << r.err;
+  }
+  for (const std::string option : {"--points", "--seed"}) {
+    const auto r = RunCommand(kCli + " decompose " + Quote(mesh.string()) + " --no-cache " + option + " -1");
+    EXPECT_EQ(r.exit_code, 2) << option << ": " << r.err;
+    EXPECT_NE(r.err.find(option + ": must be 0 or more, got -1"), std::string::npos) << r.err;
   }
 }
 
