@@ -218,13 +218,16 @@ TEST(CliTest, PlanWritesRankedGraspsThatEvaluateReproduces) {
   EXPECT_EQ(RunCommand(kCli + " plan " + Quote((dir / "empty.obj").string())).exit_code, 1);
 }
 
-// The default box (6 x 9 x 14 cm) scaled, as a file read in the wrong unit makes it.
-fs::path ScaledBox(const TempDir& dir, double scale) {
-  geometry::TriangleMesh box = objects::MakeObject("box");
-  geometry::Transform(box, Eigen::Affine3d(Eigen::Scaling(scale)));
-  const fs::path file = dir / ("box_x" + std::to_string(static_cast<long>(scale)) + ".ply");
-  geometry::SaveMesh(box, file);
-  return file;
+// A procedural object scaled, as a file read in the wrong unit makes it (the box: 6 x 9 x
+// 14 cm), saved as <name>_x<scale>.ply in dir.
+fs::path ScaledObject(const TempDir& dir, const std::string& name, double scale) {
+  geometry::TriangleMesh mesh = objects::MakeObject(name);
+  geometry::Transform(mesh, Eigen::Affine3d(Eigen::Scaling(scale)));
+  std::ostringstream file;
+  file << name << "_x" << scale << ".ply";
+  const fs::path path = dir / file.str();
+  geometry::SaveMesh(mesh, path);
+  return path;
 }
 
 archive::GraspPlan ReadPlan(const fs::path& dir) {
@@ -241,7 +244,7 @@ archive::GraspPlan ReadPlan(const fs::path& dir) {
 // with --force the candidate cap stops it.
 TEST(CliTest, PlanRefusesAnObjectFarOutsideTheHandsScale) {
   TempDir dir;
-  const fs::path huge = ScaledBox(dir, 100.0);
+  const fs::path huge = ScaledObject(dir, "box", 100.0);
   const auto refused = RunCommand(kCli + " plan " + Quote(huge.string()) + " --mode level=1 --no-cache");
   EXPECT_EQ(refused.exit_code, 1) << refused.err;
   EXPECT_EQ(Lines(refused.err), 1u) << refused.err;
@@ -253,7 +256,7 @@ TEST(CliTest, PlanRefusesAnObjectFarOutsideTheHandsScale) {
   EXPECT_TRUE(refused.out.empty()) << refused.out;
 
   // Forced, a 2.8 mm box is planned on, with both warnings.
-  const fs::path tiny = ScaledBox(dir, 0.02);
+  const fs::path tiny = ScaledObject(dir, "box", 0.02);
   const auto forced = RunCommand(kCli + " plan " + Quote(tiny.string()) +
                                  " --mode level=1 --no-cache --force "
                                  "--budget 1");
@@ -283,7 +286,7 @@ TEST(CliTest, PlanRefusesAnObjectFarOutsideTheHandsScale) {
 
 TEST(CliTest, PlanWarnsOnALargeObjectAndReportsTheBudget) {
   TempDir dir;
-  const fs::path mesh = ScaledBox(dir, 7.0), out = dir / "plan";  // 0.98 m: implausible, not absurd
+  const fs::path mesh = ScaledObject(dir, "box", 7.0), out = dir / "plan";  // 0.98 m: implausible, not absurd
   const auto r = RunCommand(kCli + " plan " + Quote(mesh.string()) +
                             " --mode full --budget 5 --no-cache -o " + Quote(out.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -412,10 +415,7 @@ TEST(CliTest, EvaluateSpreadIsCheckedInDegrees) {
 
 TEST(CliTest, AbsurdScalesAndNonUnitNormalsAreRefused) {
   TempDir dir;
-  geometry::TriangleMesh box = objects::MakeObject("box");
-  geometry::Transform(box, Eigen::Affine3d(Eigen::Scaling(1e30)));
-  const fs::path huge = dir / "huge.ply";
-  geometry::SaveMesh(box, huge);
+  const fs::path huge = ScaledObject(dir, "box", 1e30);
   // The hand starts inside this box; at 1e30 the ray parity test used to say "missed".
   const auto r = RunCommand(kCli + " evaluate " + Quote(huge.string()) + " --pose 0,0,0,1,0,0,0");
   EXPECT_EQ(r.exit_code, 1) << r.out;
@@ -429,10 +429,7 @@ TEST(CliTest, AbsurdScalesAndNonUnitNormalsAreRefused) {
 
 TEST(CliTest, InspectWarnsWhenAMillimetreFileIsReadAsMetres) {
   TempDir dir;
-  geometry::TriangleMesh mug = objects::MakeObject("mug");
-  geometry::Transform(mug, Eigen::Affine3d(Eigen::Scaling(1000.0)));
-  const fs::path file = dir / "mug_mm.ply";
-  geometry::SaveMesh(mug, file);
+  const fs::path file = ScaledObject(dir, "mug", 1000.0);
   const auto as_m = RunCommand(kCli + " inspect " + Quote(file.string()));
   ASSERT_EQ(as_m.exit_code, 0) << as_m.err;
   EXPECT_NE(as_m.out.find("warning: the object is"), std::string::npos) << as_m.out;
