@@ -176,7 +176,6 @@ Eigen::AlignedBox3d HandBounds(const HandModel& hand, const std::vector<double>&
 /// tell a file read in the wrong unit (Barrett: 0.35 m, the fingers stretched out).
 double HandSpan(const HandModel& hand);
 
-
 /// The folders searched for hand descriptions (<folder>/<name>/<name>.yaml), in order:
 /// only $DTGRASP_HANDS_DIR when that is set (and not empty); else the installed data next
 /// to the running executable, <exe folder>/../share/dtgrasp/hands (so an installed or
