@@ -8,16 +8,12 @@
 #include "archive/archive.h"
 #include "fixture/fixture.h"
 #include "objects/procedural.h"
+#include "superquadric/small_config.h"
 
 namespace dtgrasp::archive {
 namespace {
 
-superquadric::DecompositionConfig SmallConfig() {
-  superquadric::DecompositionConfig c;
-  c.sample_points = 1200;
-  c.leaves = 4;
-  return c;
-}
+using testing::SmallDecompositionConfig;
 
 void ExpectSameTree(const superquadric::DecompositionTree& a, const superquadric::DecompositionTree& b) {
   ASSERT_EQ(a.nodes.size(), b.nodes.size());
@@ -43,7 +39,7 @@ std::string Params(const superquadric::DecompositionConfig& config) { return ToP
 
 TEST(TreeArchiveTest, ProtoAndJsonRoundTrip) {
   const geometry::TriangleMesh mesh = objects::MakeObject("l_bracket");
-  const auto config = SmallConfig();
+  const auto config = SmallDecompositionConfig();
   const auto tree = superquadric::DecomposeMesh(mesh, config);
   const DecompositionTree proto = ToProto(tree, "0123456789abcdef0123456789abcdef", config);
   EXPECT_EQ(proto.nodes_size(), 2 * config.leaves - 1);
@@ -69,7 +65,7 @@ TEST(TreeArchiveTest, ProtoAndJsonRoundTrip) {
 
 TEST(TreeArchiveTest, MalformedTreesAreRejected) {
   const geometry::TriangleMesh mesh = objects::MakeObject("box");
-  const auto config = SmallConfig();
+  const auto config = SmallDecompositionConfig();
   DecompositionTree proto = ToProto(superquadric::DecomposeMesh(mesh, config), "0123456789abcdef0123456789abcdef", config);
   DecompositionTree bad = proto;
   bad.mutable_nodes(0)->add_children(5);  // three children

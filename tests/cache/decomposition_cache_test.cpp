@@ -9,27 +9,23 @@
 #include "archive/tree.h"
 #include "fixture/fixture.h"
 #include "objects/procedural.h"
+#include "superquadric/small_config.h"
 
 namespace dtgrasp::cache {
 namespace {
 
-superquadric::DecompositionConfig SmallConfig() {
-  superquadric::DecompositionConfig c;
-  c.sample_points = 1200;
-  c.leaves = 4;
-  return c;
-}
+using testing::SmallDecompositionConfig;
 
 // The tree's archive form as bytes: equal bytes, equal trees (points, nodes, fits, stats).
 std::string Bytes(const superquadric::DecompositionTree& tree) {
-  return archive::ToProto(tree, "", SmallConfig()).SerializeAsString();
+  return archive::ToProto(tree, "", SmallDecompositionConfig()).SerializeAsString();
 }
 
 TEST(DecompositionCacheTest, CacheHitGivesTheSameTreeAndParametersChangeTheKey) {
   testing::TempDir dir;
   const Cache cache(dir / "cache");
   const geometry::TriangleMesh mesh = objects::MakeObject("mug");
-  auto config = SmallConfig();
+  auto config = SmallDecompositionConfig();
   const auto first = DecomposeCached(mesh, config, &cache);
   EXPECT_FALSE(first.from_cache);
   const auto second = DecomposeCached(mesh, config, &cache);
@@ -39,7 +35,7 @@ TEST(DecompositionCacheTest, CacheHitGivesTheSameTreeAndParametersChangeTheKey) 
   EXPECT_EQ(Bytes(archive::FromProto(archive::ToProto(first.tree, "", config))), Bytes(second.tree));
   config.seed = 2;
   EXPECT_NE(DecompositionKey(mesh, config), first.key);
-  config = SmallConfig();
+  config = SmallDecompositionConfig();
   config.leaves = 5;
   EXPECT_NE(DecompositionKey(mesh, config), first.key);
   EXPECT_FALSE(DecomposeCached(mesh, config, nullptr).from_cache);
@@ -56,15 +52,15 @@ TEST(DecompositionCacheTest, ACacheThatCannotBeWrittenStillGivesTheTree) {
       << *cache.WriteProblem();
   const geometry::TriangleMesh mesh = objects::MakeObject("mug");
   CachedDecomposition result;
-  ASSERT_NO_THROW(result = DecomposeCached(mesh, SmallConfig(), &cache));
+  ASSERT_NO_THROW(result = DecomposeCached(mesh, SmallDecompositionConfig(), &cache));
   EXPECT_FALSE(result.from_cache);
-  EXPECT_EQ(result.tree.leaves, SmallConfig().leaves);
+  EXPECT_EQ(result.tree.leaves, SmallDecompositionConfig().leaves);
   EXPECT_NE(result.store_error.find((dir / "file" / "cache").string()), std::string::npos)
       << result.store_error;
   // A writable cache stores it and says nothing.
   const Cache good(dir / "good");
   EXPECT_FALSE(good.WriteProblem().has_value());
-  EXPECT_TRUE(DecomposeCached(mesh, SmallConfig(), &good).store_error.empty());
+  EXPECT_TRUE(DecomposeCached(mesh, SmallDecompositionConfig(), &good).store_error.empty());
 }
 
 }  // namespace
