@@ -224,12 +224,7 @@ TEST(DispatcherTest, SilentWorkerIsLostAfterTheTimeout) {
   d.WorkerStatus("b", 1, now + 2s);
   EXPECT_EQ(d.NextDeadline(), now + 3s);  // a's lease
   EXPECT_TRUE(d.Expire(now + 2999ms).empty());
-  d.WorkerStatus("b", 1, now + 3s);
-  // Until Expire runs, Assign already refuses a worker whose lease has run out.
   ledger.Answer(d, first[1], now + 3s);
-  const std::vector<Assignment> before_expire = d.Assign(now + 3s);
-  EXPECT_EQ(WorkersOf(before_expire), (std::vector<WorkerId>{"b"}));
-  ledger.Answer(d, before_expire[0], now + 3s);
 
   const std::vector<Event> events = d.Expire(now + 3s);
   ASSERT_EQ(events.size(), 2u);
@@ -251,6 +246,18 @@ TEST(DispatcherTest, SilentWorkerIsLostAfterTheTimeout) {
   EXPECT_EQ(ledger.Counted("job", 1), 64u);
   EXPECT_EQ(ledger.Completions("job", 1), 1);
   EXPECT_EQ(OutstandingOf(d, "a"), 0u);
+}
+
+TEST(DispatcherTest, AssignSkipsAWorkerWhoseLeaseRanOutBeforeExpire) {
+  Dispatcher d;  // worker_timeout 3 s
+  d.WorkerStatus("a", 1, At(0s));
+  d.WorkerStatus("b", 1, At(2s));
+  d.AddRound("job", 1, 32, At(3s));
+  EXPECT_EQ(WorkersOf(d.Assign(At(3s))), (std::vector<WorkerId>{"b"}));
+  EXPECT_EQ(d.Progress("job")->batches_pending, 1u);
+  EXPECT_EQ(d.Workers()[0].state, WorkerState::kAlive);  // lost only at the next Expire
+  EXPECT_EQ(d.Expire(At(3s)).size(), 1u);
+  EXPECT_EQ(d.Workers()[0].state, WorkerState::kLost);
 }
 
 TEST(DispatcherTest, StalledWorkerPastItsDeadlineIsRelievedAndItsLateResultsCountOnce) {
