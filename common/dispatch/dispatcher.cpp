@@ -65,8 +65,8 @@ std::string ToString(const Event& event) {
       break;
   }
   return std::string(event.kind == Event::Kind::kBatchReturned ? "batch returned" : "deadline passed") +
-         ": worker " + event.worker + " job " + event.job + " round " + std::to_string(event.round) + " batch " +
-         std::to_string(event.batch) + " epoch " + std::to_string(event.epoch);
+         ": worker " + event.worker + " job " + event.job + " round " + std::to_string(event.round) +
+         " batch " + std::to_string(event.batch) + " epoch " + std::to_string(event.epoch);
 }
 
 const char* ToString(ResultStatus status) {
@@ -122,7 +122,8 @@ void Dispatcher::AddRound(const JobId& id, RoundId round, std::uint32_t item_cou
   job.batches.assign(batches, Batch{});
   for (std::size_t i = 0; i < batches; ++i) {
     job.batches[i].begin = static_cast<ItemIndex>(i * config_.batch_size);
-    job.batches[i].end = static_cast<ItemIndex>(std::min<std::size_t>((i + 1) * config_.batch_size, item_count));
+    job.batches[i].end =
+        static_cast<ItemIndex>(std::min<std::size_t>((i + 1) * config_.batch_size, item_count));
   }
   job.batches_done = 0;
   job.returned.clear();
@@ -257,8 +258,8 @@ std::vector<Assignment> Dispatcher::Assign(Time now) {
   return assignments;
 }
 
-ResultOutcome Dispatcher::OnResult(const WorkerId& worker_id, const JobId& job_id, RoundId round, BatchId batch_id,
-                                   Epoch epoch, ItemIndex item, Time now) {
+ResultOutcome Dispatcher::OnResult(const WorkerId& worker_id, const JobId& job_id, RoundId round,
+                                   BatchId batch_id, Epoch epoch, ItemIndex item, Time now) {
   ResultOutcome out;
   Worker* worker = nullptr;
   if (const auto it = workers_.find(worker_id); it != workers_.end()) {
@@ -312,8 +313,8 @@ ResultOutcome Dispatcher::OnResult(const WorkerId& worker_id, const JobId& job_i
 }
 
 BatchResultsOutcome Dispatcher::OnBatchResults(const WorkerId& worker, const JobId& job, RoundId round,
-                                               BatchId batch, Epoch epoch, const std::vector<ItemIndex>& items,
-                                               Time now) {
+                                               BatchId batch, Epoch epoch,
+                                               const std::vector<ItemIndex>& items, Time now) {
   BatchResultsOutcome out;
   out.status.reserve(items.size());
   for (const ItemIndex item : items) {
@@ -460,7 +461,8 @@ std::vector<Event> Dispatcher::Lose(const WorkerId& id, Worker& worker, Event::K
     const JobId job_id = outstanding_.at(batch_id);
     Job& job = jobs_.at(job_id);
     const std::size_t index = batch_id - job.first_batch;
-    events.push_back({Event::Kind::kBatchReturned, id, job_id, job.round, batch_id, job.batches[index].epoch});
+    events.push_back(
+        {Event::Kind::kBatchReturned, id, job_id, job.round, batch_id, job.batches[index].epoch});
     TakeBack(job, index);
   }
   worker.state = WorkerState::kLost;

@@ -29,7 +29,9 @@
 // DispatchConfig::max_batches_per_worker). A worker that announces fewer slots keeps what
 // it holds (nothing is taken back) and gets nothing until it is below the new limit.
 // A batch stops counting against its holder when it is done, when its deadline passes,
-// or when the worker is lost; the credit goes back to the batch's current holder only.
+// when the worker is lost or when its job is cancelled; the credit goes back to the
+// batch's current holder only. (So a worker may still be computing a batch that no longer
+// counts against it: the price of never leaking credit to a lost message.)
 //
 // Lost workers. A worker is heard from when a status or a result of it arrives. One not
 // heard from for worker_timeout (like a DDS liveliness lease) is lost at the next Expire,
@@ -120,9 +122,9 @@ struct Assignment {
   JobId job;
   RoundId round = 0;
   BatchId batch = 0;
-  Epoch epoch = 0;                 ///< >= 1; > 1 for a reassignment
-  std::vector<ItemIndex> items;    ///< ascending; the batch's items that have no result yet
-  Time deadline;                   ///< taken back by Expire at or after this time
+  Epoch epoch = 0;               ///< >= 1; > 1 for a reassignment
+  std::vector<ItemIndex> items;  ///< ascending; the batch's items that have no result yet
+  Time deadline;                 ///< taken back by Expire at or after this time
   bool operator==(const Assignment&) const = default;
 };
 
@@ -207,9 +209,9 @@ enum class WorkerState {
 struct WorkerInfo {
   WorkerId worker;
   WorkerState state = WorkerState::kAlive;
-  std::uint32_t slots = 0;       ///< last announced capacity
-  std::size_t outstanding = 0;   ///< batches it holds now
-  std::size_t items_done = 0;    ///< kNew results it sent, since it was first seen
+  std::uint32_t slots = 0;           ///< last announced capacity
+  std::size_t outstanding = 0;       ///< batches it holds now
+  std::size_t items_done = 0;        ///< kNew results it sent, since it was first seen
   std::size_t deadlines_missed = 0;  ///< batches taken back from it at their deadline
   Time last_heard;
   bool operator==(const WorkerInfo&) const = default;

@@ -1,5 +1,3 @@
-#include "dispatch/dispatcher.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "dispatch/dispatcher.h"
 #include "fixture/fixture.h"
 
 namespace dtgrasp::dispatch {
@@ -182,8 +181,8 @@ TEST(DispatcherTest, LostWorkersBatchesGoToTheOtherWithANewEpoch) {
       {Event::Kind::kBatchReturned, "a", "job", 1, first[2].batch, 1},
   };
   EXPECT_EQ(events, expected);
-  EXPECT_EQ(ToString(events[1]), "batch returned: worker a job job round 1 batch " +
-                                     std::to_string(first[0].batch) + " epoch 1");
+  EXPECT_EQ(ToString(events[1]),
+            "batch returned: worker a job job round 1 batch " + std::to_string(first[0].batch) + " epoch 1");
   EXPECT_TRUE(d.WorkerLost("a").empty());
   EXPECT_EQ(d.Workers()[0].state, WorkerState::kLost);
   EXPECT_TRUE(d.Assign(now).empty());  // b is full, a is lost
@@ -382,7 +381,7 @@ TEST(DispatcherTest, BadResultsAreOutcomes) {
       EXPECT_EQ(status("a", "job", 1, a.batch, 0), ResultStatus::kUnknownBatch);
     }
   }
-  EXPECT_EQ(status("a", "job", 1, b0, 16), ResultStatus::kUnknownItem);  // another batch's item
+  EXPECT_EQ(status("a", "job", 1, b0, 16), ResultStatus::kUnknownItem);      // another batch's item
   EXPECT_EQ(status("a", "job", 1, b0 + 1, 20), ResultStatus::kUnknownItem);  // beyond the round
   EXPECT_EQ(status("a", "job", 1, b0 + 1, ~ItemIndex{0}), ResultStatus::kUnknownItem);
   EXPECT_EQ(d.Progress("job")->items_done, 0u);
@@ -427,7 +426,8 @@ TEST(DispatcherTest, SmallJobIsNotStarvedByABigOne) {
   }
   // One batch each in turn, starting after the job served last.
   ASSERT_GE(order.size(), 3u);
-  EXPECT_EQ(std::vector<JobId>(order.begin(), order.begin() + 3), (std::vector<JobId>{"small", "big", "small"}));
+  EXPECT_EQ(std::vector<JobId>(order.begin(), order.begin() + 3),
+            (std::vector<JobId>{"small", "big", "small"}));
   const std::vector<JobProgress> jobs = d.Jobs();
   ASSERT_EQ(jobs.size(), 2u);
   EXPECT_EQ(jobs[0].job, "big");  // submission order
@@ -579,7 +579,8 @@ TEST(DispatcherTest, BadConfigNamesTheField) {
   DTGRASP_EXPECT_THROWS_MESSAGE(c.Validate(), std::invalid_argument, "DispatchConfig.worker_timeout = 90000");
   c = {};
   c.max_batches_per_worker = 0;
-  DTGRASP_EXPECT_THROWS_MESSAGE(c.Validate(), std::invalid_argument, "DispatchConfig.max_batches_per_worker = 0");
+  DTGRASP_EXPECT_THROWS_MESSAGE(c.Validate(), std::invalid_argument,
+                                "DispatchConfig.max_batches_per_worker = 0");
 }
 
 // --- Random events ---
@@ -611,13 +612,15 @@ RandomRun RunRandom(std::uint32_t seed, int steps) {
   RandomRun run;
   std::mt19937 rng(seed);
   const auto chance = [&rng](double p) { return std::uniform_real_distribution<double>(0.0, 1.0)(rng) < p; };
-  const auto pick = [&rng](std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng); };
+  const auto pick = [&rng](std::size_t n) {
+    return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng);
+  };
 
   const std::vector<WorkerId> worker_ids = {"w0", "w1", "w2", "w3"};
   const std::vector<JobId> job_ids = {"j0", "j1", "j2"};
   std::map<WorkerId, SimWorker> workers;
-  std::map<JobId, RoundId> last_round;           // the round each job has now (0: none)
-  std::map<JobId, std::uint32_t> round_items;    // its item count
+  std::map<JobId, RoundId> last_round;         // the round each job has now (0: none)
+  std::map<JobId, std::uint32_t> round_items;  // its item count
   Time now = At(0s);
 
   const auto answer = [&](SimWorker& w, const WorkerId& id) {
