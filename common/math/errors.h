@@ -1,7 +1,10 @@
 #pragma once
 // The one way a config's Validate() reports a field out of range (docs/conventions.md:
-// bad input throws a documented exception that names the offending value).
+// bad input throws a documented exception that names the offending value), and the one
+// way a broken invariant aborts.
 
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -16,6 +19,13 @@ namespace dtgrasp::math {
   std::ostringstream msg;
   msg << config << "." << field << " = " << value << " is out of range " << range;
   throw std::invalid_argument(msg.str());
+}
+
+/// A broken invariant (our bug, never bad input): prints "<file>:<line>: <what>" on stderr
+/// and aborts.
+[[noreturn]] inline void Abort(const char* file, int line, std::string_view what) {
+  std::fprintf(stderr, "%s:%d: %.*s\n", file, line, static_cast<int>(what.size()), what.data());
+  std::abort();
 }
 
 }  // namespace dtgrasp::math

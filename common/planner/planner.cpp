@@ -23,21 +23,6 @@ using math::Seconds;
 
 constexpr std::string_view kConfig = "PlannerConfig";  // the struct Validate() names in its errors
 
-struct Round {
-  int level = 1;
-  std::vector<int> nodes;
-};
-
-std::vector<Round> Rounds(const superquadric::DecompositionTree& tree, const PlannerConfig& config) {
-  std::vector<Round> rounds;
-  if (config.mode == Mode::kLevel) {
-    rounds.push_back({config.level, tree.PartsAtLevel(config.level)});
-  } else {
-    for (int level = 1; level <= tree.levels(); ++level) rounds.push_back({level, tree.NodesOfLevel(level)});
-  }
-  return rounds;
-}
-
 void AddTo(const LevelStats& s, PlanStats& total) {
   total.generated += s.generated;
   total.simulated += s.simulated;
@@ -185,9 +170,14 @@ std::vector<std::size_t> Rank(const std::vector<Evaluation>& evaluations) {
   return ranking;
 }
 
-PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTree& tree,
-                const PlannerConfig& config, const ProgressCallback& progress) {
-  const auto t_start = Clock::now();
+sim::EvalResult EvaluateCandidate(const sim::SimModel& model, sim::SimData& data, const Candidate& candidate,
+                                  const PlannerConfig& config) {
+  return sim::Evaluate(model, data, MakeRequest(candidate, config));
+}
+
+Planning::Planning(const superquadric::DecompositionTree& tree, const PlannerConfig& config,
+                   const hand::GraspSettings& settings)
+    : tree_(tree), config_(config), settings_(settings) {
   config.Validate();
   tree.Validate();
   if (tree.leaves != config.decomposition.leaves) {
@@ -195,107 +185,107 @@ PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTre
         "the decomposition tree has " + std::to_string(tree.leaves) +
         " leaves but PlannerConfig.decomposition.leaves = " + std::to_string(config.decomposition.leaves));
   }
-  const std::vector<Round> rounds = Rounds(tree, config);
-  const hand::GraspSettings& settings = model.hand().settings();
-
-  PlanResult out;
-  PlanStats& stats = out.stats;
-  stats.threads = config.threads > 0
-                      ? config.threads
-                      : std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, kMaxThreads);
-  internal::WorkerPool pool(model, stats.threads);
-
-  // Each round's nodes (ascending) and candidates. Outside greedy every round runs (up to
-  // the budget), so those are made first: a round over the cap is refused before anything
-  // is simulated. Greedy makes a round's only when it comes to it (it may stop before).
-  struct Prepared {
-    LevelStats level;  // level, nodes, generated, flat_nodes
-    std::vector<Candidate> candidates;
-  };
-  std::vector<std::optional<Prepared>> prepared(rounds.size());
-  const auto prepare = [&](std::size_t r) {
-    Prepared& p = prepared[r].emplace();
-    LevelStats& level = p.level;
-    level.level = rounds[r].level;
-    level.nodes = rounds[r].nodes;
-    std::sort(level.nodes.begin(), level.nodes.end());
-    for (int node : level.nodes) {
-      if (tree.nodes[static_cast<std::size_t>(node)].fit_status == superquadric::FitStatus::kFlat) ++level.flat_nodes;
-    }
-    p.candidates = NodeCandidates(tree, level.nodes, settings, config.candidates);
-    level.generated = p.candidates.size();
-    if (config.max_candidates > 0 && level.generated > config.max_candidates) {
-      throw CandidateLimitError(CandidateLimitMessage(level, config));
-    }
-  };
+  if (config.mode == Mode::kLevel) {
+    specs_.push_back({config.level, tree.PartsAtLevel(config.level)});
+  } else {
+    for (int level = 1; level <= tree.levels(); ++level) specs_.push_back({level, tree.NodesOfLevel(level)});
+  }
+  prepared_.resize(specs_.size());
+  // Outside greedy every round runs (up to the budget), so those are made first: a round
+  // over the cap is refused before anything is simulated. Greedy makes a round's only
+  // when it comes to it (it may stop before).
   if (config.mode != Mode::kGreedy) {
     std::size_t before = 0;  // candidates of the rounds before r
-    for (std::size_t r = 0; r < rounds.size(); ++r) {
+    for (std::size_t r = 0; r < specs_.size(); ++r) {
       if (config.max_simulations > 0 && before >= config.max_simulations) break;  // never reached
-      prepare(r);
-      before += prepared[r]->level.generated;
+      Prepare(r);
+      before += prepared_[r]->level.generated;
     }
   }
+}
 
-  std::mutex progress_mutex;
-  PlanProgress report;
-  report.rounds = static_cast<int>(rounds.size());
-  for (std::size_t r = 0; r < rounds.size(); ++r) {
-    const auto t_round = Clock::now();
-    if (!prepared[r]) prepare(r);
-    LevelStats level = std::move(prepared[r]->level);
-    std::vector<Candidate> candidates = std::move(prepared[r]->candidates);
-    std::size_t count = candidates.size();
-    bool budget_spent = false;  // the budget ends with this round
-    if (config.max_simulations > 0) {
-      const std::size_t left = config.max_simulations - stats.simulated;
-      if (count >= left) {
-        stats.budget_reached = count > left;  // candidates of this round are skipped
-        budget_spent = true;
-        count = left;
-      }
-    }
+void Planning::Prepare(std::size_t r) {
+  Round& round = prepared_[r].emplace();
+  round.index = static_cast<int>(r);
+  LevelStats& level = round.level;
+  level.level = specs_[r].level;
+  level.nodes = specs_[r].nodes;
+  std::sort(level.nodes.begin(), level.nodes.end());
+  for (int node : level.nodes) {
+    if (tree_.nodes[static_cast<std::size_t>(node)].fit_status == superquadric::FitStatus::kFlat) ++level.flat_nodes;
+  }
+  round.candidates = NodeCandidates(tree_, level.nodes, settings_, config_.candidates);
+  level.generated = round.candidates.size();
+  if (config_.max_candidates > 0 && level.generated > config_.max_candidates) {
+    throw CandidateLimitError(CandidateLimitMessage(level, config_));
+  }
+}
 
-    report.level = level.level;
-    report.round = static_cast<int>(r) + 1;
-    report.done = 0;
-    report.total = count;
-    if (progress) progress(report);
-
-    std::vector<sim::EvalResult> results(count);
-    pool.Run(count, [&](sim::SimData& data, std::size_t i) {
-      results[i] = sim::Evaluate(model, data, MakeRequest(candidates[i], config));
-      if (!progress) return;
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      ++report.done;
-      ++report.simulated;
-      if (results[i].status == sim::EvalStatus::kGrasped && results[i].force_closure) {
-        report.best_epsilon = std::max(report.best_epsilon, results[i].epsilon);
-      }
-      progress(report);
-    });
-
-    out.evaluations.reserve(out.evaluations.size() + count);
-    for (std::size_t i = 0; i < count; ++i) {
-      out.evaluations.push_back(Evaluation{std::move(candidates[i]), std::move(results[i])});
-      Tally(out.evaluations.back(), config.threshold, level);
-    }
-    level.seconds = Seconds(t_round, Clock::now());
-    AddTo(level, stats);
-    const bool last = r + 1 == rounds.size();
-    stats.levels.push_back(std::move(level));
-    // Greedy first: a plan that would have stopped here anyway was not cut by the budget.
-    if (!stats.budget_reached && config.mode == Mode::kGreedy && stats.levels.back().stable > 0 && !last) {
-      stats.greedy_stopped = true;
-      break;
-    }
-    if (budget_spent) {
-      stats.budget_reached = stats.budget_reached || !last;  // later rounds are skipped
-      break;
+std::optional<Round> Planning::NextRound() {
+  if (in_progress_) math::Abort(__FILE__, __LINE__, "Planning::NextRound before the last round was completed");
+  if (done_) return std::nullopt;
+  if (!prepared_[next_]) Prepare(next_);
+  Round round = std::move(*prepared_[next_]);
+  prepared_[next_].reset();
+  if (config_.max_simulations > 0) {
+    const std::size_t left = config_.max_simulations - stats_.simulated;
+    if (round.candidates.size() >= left) {
+      stats_.budget_reached = round.candidates.size() > left;  // candidates of this round are skipped
+      budget_spent_ = true;
+      round.candidates.resize(left);
     }
   }
+  in_progress_ = true;
+  return round;
+}
 
-  // Ranking and distinct grasps.
+void Planning::CompleteRound(Round round, std::vector<sim::EvalResult> results, double seconds) {
+  if (!in_progress_ || round.index != static_cast<int>(next_)) {
+    throw std::invalid_argument("Planning::CompleteRound: round " + std::to_string(round.index + 1) +
+                                " is not the round in progress");
+  }
+  if (results.size() != round.candidates.size()) {
+    throw std::invalid_argument("Planning::CompleteRound: " + std::to_string(results.size()) + " results for " +
+                                std::to_string(round.candidates.size()) + " candidates");
+  }
+  in_progress_ = false;
+  LevelStats level = std::move(round.level);
+  evaluations_.reserve(evaluations_.size() + results.size());
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    evaluations_.push_back(Evaluation{std::move(round.candidates[i]), std::move(results[i])});
+    Tally(evaluations_.back(), config_.threshold, level);
+  }
+  level.seconds = seconds;
+  AddTo(level, stats_);
+  const bool last = next_ + 1 == specs_.size();
+  const bool stable = level.stable > 0;
+  stats_.levels.push_back(std::move(level));
+  ++next_;
+  // Greedy first: a plan that would have stopped here anyway was not cut by the budget.
+  if (!stats_.budget_reached && config_.mode == Mode::kGreedy && stable && !last) {
+    stats_.greedy_stopped = true;
+    done_ = true;
+  } else if (budget_spent_) {
+    stats_.budget_reached = stats_.budget_reached || !last;  // later rounds are skipped
+    done_ = true;
+  } else if (last) {
+    done_ = true;
+  }
+}
+
+PlanStats SumRounds(std::vector<LevelStats> levels) {
+  PlanStats stats;
+  for (const LevelStats& level : levels) AddTo(level, stats);
+  stats.levels = std::move(levels);
+  return stats;
+}
+
+PlanResult RankAndCluster(std::vector<Evaluation> evaluations, PlanStats stats, const PlannerConfig& config) {
+  PlanResult out;
+  out.evaluations = std::move(evaluations);
+  out.stats = std::move(stats);
+  out.stats.distinct = 0;
+  out.stats.distinct_stable = 0;
   out.ranking = Rank(out.evaluations);
   std::vector<GraspPose> poses;
   poses.reserve(out.ranking.size());
@@ -308,8 +298,8 @@ PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTre
   for (std::size_t k = 0; k < poses.size(); ++k) {
     if (leader_of[k] != k) continue;
     const Evaluation& e = out.evaluations[out.ranking[k]];
-    ++stats.distinct;
-    if (e.epsilon() >= config.threshold) ++stats.distinct_stable;
+    ++out.stats.distinct;
+    if (e.epsilon() >= config.threshold) ++out.stats.distinct_stable;
     if (out.grasps.size() >= static_cast<std::size_t>(config.top)) continue;
     Grasp g;
     g.rank = static_cast<int>(out.grasps.size());
@@ -324,16 +314,69 @@ PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTre
     g.result = e.result;
     out.grasps.push_back(std::move(g));
   }
-  // The volume needs the full 6-D hull (qhull): seconds for a grasp with many contacts,
-  // so only for the reported grasps, on the pool.
-  if (config.compute_volume) {
-    pool.Run(out.grasps.size(), [&](std::size_t i) {
-      Grasp& g = out.grasps[i];
-      g.volume = sim::GraspQuality(model, g.result.contacts, g.request.mu, g.request.quality_method, true).volume;
-      g.result.volume = g.volume;
+  return out;
+}
+
+namespace {
+
+// The volume needs the full 6-D hull (qhull): seconds for a grasp with many contacts, so
+// only for the reported grasps, on the pool.
+void AddVolumes(const sim::SimModel& model, PlanResult& result, internal::WorkerPool& pool) {
+  pool.Run(result.grasps.size(), [&](std::size_t i) {
+    Grasp& g = result.grasps[i];
+    g.volume = sim::GraspQuality(model, g.result.contacts, g.request.mu, g.request.quality_method, true).volume;
+    g.result.volume = g.volume;
+  });
+}
+
+}  // namespace
+
+void AddVolumes(const sim::SimModel& model, PlanResult& result, int threads) {
+  internal::WorkerPool pool(model, std::clamp(threads, 1, kMaxThreads));
+  AddVolumes(model, result, pool);
+}
+
+PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTree& tree,
+                const PlannerConfig& config, const ProgressCallback& progress) {
+  const auto t_start = Clock::now();
+  Planning planning(tree, config, model.hand().settings());
+  const int threads = config.threads > 0
+                          ? config.threads
+                          : std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, kMaxThreads);
+  internal::WorkerPool pool(model, threads);
+
+  std::mutex progress_mutex;
+  PlanProgress report;
+  report.rounds = planning.planned_rounds();
+  while (std::optional<Round> round = planning.NextRound()) {
+    const auto t_round = Clock::now();
+    const std::size_t count = round->candidates.size();
+    report.level = round->level.level;
+    report.round = round->index + 1;
+    report.done = 0;
+    report.total = count;
+    if (progress) progress(report);
+
+    std::vector<sim::EvalResult> results(count);
+    pool.Run(count, [&](sim::SimData& data, std::size_t i) {
+      results[i] = EvaluateCandidate(model, data, round->candidates[i], config);
+      if (!progress) return;
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      ++report.done;
+      ++report.simulated;
+      if (results[i].status == sim::EvalStatus::kGrasped && results[i].force_closure) {
+        report.best_epsilon = std::max(report.best_epsilon, results[i].epsilon);
+      }
+      progress(report);
     });
+    planning.CompleteRound(std::move(*round), std::move(results), Seconds(t_round, Clock::now()));
   }
-  stats.seconds = Seconds(t_start, Clock::now());
+
+  PlanStats stats = planning.stats();
+  stats.threads = threads;
+  PlanResult out = RankAndCluster(planning.TakeEvaluations(), std::move(stats), config);
+  if (config.compute_volume) AddVolumes(model, out, pool);
+  out.stats.seconds = Seconds(t_start, Clock::now());
   return out;
 }
 

@@ -213,6 +213,96 @@ void Tally(const Evaluation& evaluation, double threshold, LevelStats& stats);
 /// Indices of the force-closure evaluations by ε descending, ties by candidate id.
 std::vector<std::size_t> Rank(const std::vector<Evaluation>& evaluations);
 
+// --- The stages -----------------------------------------------------------------------
+// Plan runs exactly these stages in one process; the distributed pipeline runs the same
+// ones in its services (candidates: Planning; sim-worker: EvaluateCandidate; ranker:
+// SumRounds and RankAndCluster, then AddVolumes). So a distributed plan equals Plan's
+// result by construction, whatever computed each evaluation and in whichever order.
+
+/// One planning round ready to simulate.
+struct Round {
+  int index = 0;  ///< 0-based position in the planning order
+  /// The round's counters so far: level, nodes (ascending), generated, flat_nodes.
+  LevelStats level;
+  /// The candidates to simulate, in id order: all the round's, or under
+  /// PlannerConfig::max_simulations the first ones up to what is left of the budget.
+  std::vector<Candidate> candidates;
+};
+
+/// Simulates one candidate: sim::Evaluate with MakeRequest(candidate, config).
+sim::EvalResult EvaluateCandidate(const sim::SimModel& model, sim::SimData& data, const Candidate& candidate,
+                                  const PlannerConfig& config);
+
+/// The planning job as a sequence of rounds, without simulating: makes each round's
+/// candidates (generate), takes its results (merge), and decides whether another round
+/// follows (greedy stop, budget). Single-threaded; the caller simulates a round's
+/// candidates however it likes and hands back their results in candidate order.
+class Planning {
+ public:
+  /// Validates config and tree as Plan does (same exceptions). Outside greedy mode every
+  /// round the budget reaches is made here, so a round over config.max_candidates
+  /// throws CandidateLimitError before anything is simulated. Keeps references to
+  /// `tree` and `config`: both must outlive the Planning.
+  Planning(const superquadric::DecompositionTree& tree, const PlannerConfig& config,
+           const hand::GraspSettings& settings);
+
+  /// Rounds the plan has at most (greedy or the budget may end it sooner).
+  int planned_rounds() const { return static_cast<int>(specs_.size()); }
+  /// No round is left: the plan is over.
+  bool done() const { return done_; }
+  /// The next round, or nullopt when done(). Precondition: the round returned before has
+  /// been completed (CompleteRound); asking again aborts (our bug). Throws
+  /// CandidateLimitError for a greedy round over config.max_candidates.
+  std::optional<Round> NextRound();
+  /// Takes the results of `round` (the one NextRound returned), results[i] of
+  /// round.candidates[i]; tallies them (Tally), records `seconds` as the round's wall
+  /// time, and decides what follows. Throws std::invalid_argument when the round is not
+  /// the one in progress or the result count differs.
+  void CompleteRound(Round round, std::vector<sim::EvalResult> results, double seconds);
+
+  /// The counters so far (PlanStats::distinct, distinct_stable, threads and seconds are
+  /// RankAndCluster's and the caller's).
+  const PlanStats& stats() const { return stats_; }
+  /// Every evaluation so far, in planning order.
+  const std::vector<Evaluation>& evaluations() const { return evaluations_; }
+  /// Moves the evaluations out (the Planning keeps none).
+  std::vector<Evaluation> TakeEvaluations() { return std::move(evaluations_); }
+
+ private:
+  struct Spec {
+    int level = 1;
+    std::vector<int> nodes;
+  };
+  void Prepare(std::size_t r);
+
+  const superquadric::DecompositionTree& tree_;
+  const PlannerConfig& config_;
+  hand::GraspSettings settings_;
+  std::vector<Spec> specs_;
+  std::vector<std::optional<Round>> prepared_;
+  std::size_t next_ = 0;
+  bool in_progress_ = false;
+  bool budget_spent_ = false;  // the budget ends with the round in progress
+  bool done_ = false;
+  PlanStats stats_;
+  std::vector<Evaluation> evaluations_;
+};
+
+/// PlanStats's totals over `levels` (the rounds in planning order): sums of the counters,
+/// the best ε; flags, distinct counts, threads and seconds are left at their defaults.
+PlanStats SumRounds(std::vector<LevelStats> levels);
+
+/// The final stage: ranks `evaluations` (planning order) by ε, clusters them into
+/// distinct grasps and reports the top config.top, with `stats` completed by the distinct
+/// counts. Volumes are not computed (AddVolumes). Deterministic: depends only on the
+/// evaluations and config.
+PlanResult RankAndCluster(std::vector<Evaluation> evaluations, PlanStats stats, const PlannerConfig& config);
+
+/// Computes the grasp wrench space volume of each reported grasp from its contacts
+/// (Grasp::volume and result.volume), on `threads` threads (<= 1: the caller's). Throws
+/// std::runtime_error when a thread cannot be started.
+void AddVolumes(const sim::SimModel& model, PlanResult& result, int threads);
+
 /// Plans grasps of model's hand on model's object using `tree` (decomposed from the same
 /// object, in O). No stable grasp is an outcome (empty or unstable `grasps`), not an error.
 /// Throws std::invalid_argument for a bad config (Validate), a tree whose leaves differ

@@ -8,6 +8,9 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <numeric>
+#include <optional>
+#include <random>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -509,6 +512,128 @@ TEST(PlannerTest, ResultIsTheSameWithOneAndTwoThreadsAndAcrossRuns) {
     SCOPED_TRACE("two runs");
     ExpectSamePlan(two, again);
   }
+}
+
+// --- the stages ---------------------------------------------------------------------------
+
+// The stages as the distributed pipeline runs them: rounds from Planning, each round's
+// candidates simulated in a shuffled order on a SimData of its own (another worker), the
+// results put back in candidate order, the totals summed from the rounds' counters (what
+// the ranker receives), then RankAndCluster and AddVolumes.
+PlanResult PlanByStages(const sim::SimModel& model, const superquadric::DecompositionTree& tree,
+                        const PlannerConfig& config, std::uint32_t seed) {
+  Planning planning(tree, config, model.hand().settings());
+  sim::SimData data(model);
+  std::mt19937 rng(seed);
+  while (std::optional<Round> round = planning.NextRound()) {
+    std::vector<std::size_t> order(round->candidates.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::shuffle(order.begin(), order.end(), rng);
+    std::vector<sim::EvalResult> results(order.size());
+    for (std::size_t i : order) results[i] = EvaluateCandidate(model, data, round->candidates[i], config);
+    planning.CompleteRound(std::move(*round), std::move(results), 0.0);
+  }
+  PlanStats stats = SumRounds(planning.stats().levels);
+  stats.greedy_stopped = planning.stats().greedy_stopped;
+  stats.budget_reached = planning.stats().budget_reached;
+  PlanResult out = RankAndCluster(planning.TakeEvaluations(), std::move(stats), config);
+  if (config.compute_volume) AddVolumes(model, out, 1);
+  return out;
+}
+
+TEST(PlanningTest, StagesRunInAnyOrderGiveExactlyPlansResult) {
+  struct Case {
+    std::string object;
+    Mode mode;
+    int level;
+    std::size_t budget;
+    int stop_level;  // 0: the object's own tree; else its upper levels moved off (greedy descends)
+  };
+  for (const Case& k : {Case{"mug", Mode::kFull, 0, 0, 0}, Case{"cylinder", Mode::kGreedy, 0, 0, 3},
+                        Case{"l_bracket", Mode::kLevel, 4, 0, 0}, Case{"mug", Mode::kFull, 0, 700, 0},
+                        Case{"cylinder", Mode::kGreedy, 0, 150, 3}}) {
+    SCOPED_TRACE(k.object + " " + ModeString(k.mode, k.level) + " budget " + std::to_string(k.budget));
+    const Scene& scene = GetScene(k.object);
+    const superquadric::DecompositionTree tree =
+        k.stop_level > 0 ? WithUpperLevelsMovedOff(scene.tree, k.stop_level) : scene.tree;
+    PlannerConfig c = TestConfig(k.mode, k.level);
+    c.max_simulations = k.budget;
+    c.top = 5;
+    c.compute_volume = true;
+    const PlanResult plan = Plan(*scene.model, tree, c);
+    const PlanResult staged = PlanByStages(*scene.model, tree, c, 7);
+    ExpectSamePlan(plan, staged);
+    EXPECT_EQ(plan.stats.greedy_stopped, staged.stats.greedy_stopped);
+    EXPECT_EQ(plan.stats.budget_reached, staged.stats.budget_reached);
+    EXPECT_EQ(plan.stats.simulated, staged.stats.simulated);
+    EXPECT_EQ(plan.stats.force_closure, staged.stats.force_closure);
+    EXPECT_EQ(plan.stats.best_epsilon, staged.stats.best_epsilon);
+    if (k.stop_level > 0 && k.budget == 0) {
+      EXPECT_EQ(plan.stats.levels.size(), static_cast<std::size_t>(k.stop_level));  // the descent ran
+    }
+    if (k.budget > 0) {
+      EXPECT_EQ(plan.stats.simulated, std::min(k.budget, plan.stats.generated));
+    }
+  }
+}
+
+TEST(PlanningTest, RoundsComeOneAtATimeAndMustBeCompletedAsGiven) {
+  const Scene& scene = GetScene("sphere");
+  const PlannerConfig c = TestConfig(Mode::kFull);
+  Planning planning(scene.tree, c, scene.model->hand().settings());
+  EXPECT_EQ(planning.planned_rounds(), scene.tree.levels());
+  std::optional<Round> first = planning.NextRound();
+  ASSERT_TRUE(first);
+  EXPECT_EQ(first->index, 0);
+  EXPECT_EQ(first->level.level, 1);
+  EXPECT_EQ(first->level.generated, first->candidates.size());
+  // A result count that differs from the round's candidates is refused.
+  Round copy = *first;
+  DTGRASP_EXPECT_THROWS_MESSAGE(planning.CompleteRound(std::move(copy), {}, 0.0), std::invalid_argument,
+                                "0 results for " + std::to_string(first->candidates.size()) + " candidates");
+  // So is a round that is not the one in progress.
+  Round other = *first;
+  other.index = 1;
+  DTGRASP_EXPECT_THROWS_MESSAGE(
+      planning.CompleteRound(std::move(other), std::vector<sim::EvalResult>(first->candidates.size()), 0.0),
+      std::invalid_argument, "round 2 is not the round in progress");
+  // Results of "missed" (default EvalResult) for every candidate: nothing stable, so the
+  // next round follows; its candidates are on the level-2 nodes.
+  const std::size_t count = first->candidates.size();
+  planning.CompleteRound(std::move(*first), std::vector<sim::EvalResult>(count), 1.5);
+  EXPECT_FALSE(planning.done());
+  EXPECT_EQ(planning.stats().simulated, count);
+  EXPECT_EQ(planning.stats().missed, count);
+  EXPECT_EQ(planning.stats().levels.front().seconds, 1.5);
+  EXPECT_EQ(planning.evaluations().size(), count);
+  const std::optional<Round> second = planning.NextRound();
+  ASSERT_TRUE(second);
+  EXPECT_EQ(second->index, 1);
+  EXPECT_EQ(second->level.nodes, scene.tree.NodesOfLevel(2));
+  for (const Candidate& cand : second->candidates) EXPECT_EQ(cand.level, 2);
+}
+
+TEST(PlanningTest, SumRoundsAddsEveryCounterOfTheRounds) {
+  LevelStats a, b;
+  a.generated = 10, a.simulated = 9, a.start_in_collision = 1, a.missed = 2, a.not_force_closure = 3;
+  a.quality_failed = 1, a.force_closure = 2, a.stable = 1, a.quality_fallbacks = 1, a.flat_nodes = 1;
+  a.best_epsilon = 0.2;
+  b.generated = 5, b.simulated = 5, b.missed = 1, b.force_closure = 4, b.stable = 3, b.best_epsilon = 0.3;
+  const PlanStats s = SumRounds({a, b});
+  EXPECT_EQ(s.levels.size(), 2u);
+  EXPECT_EQ(s.generated, 15u);
+  EXPECT_EQ(s.simulated, 14u);
+  EXPECT_EQ(s.start_in_collision, 1u);
+  EXPECT_EQ(s.missed, 3u);
+  EXPECT_EQ(s.not_force_closure, 3u);
+  EXPECT_EQ(s.quality_failed, 1u);
+  EXPECT_EQ(s.force_closure, 6u);
+  EXPECT_EQ(s.stable, 4u);
+  EXPECT_EQ(s.quality_fallbacks, 1u);
+  EXPECT_EQ(s.flat_nodes, 1u);
+  EXPECT_EQ(s.best_epsilon, 0.3);
+  EXPECT_FALSE(s.greedy_stopped);
+  EXPECT_FALSE(s.budget_reached);
 }
 
 TEST(PlannerTest, ProgressReportsEveryRoundAndSimulation) {
