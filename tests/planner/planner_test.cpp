@@ -16,41 +16,18 @@
 #include <string>
 
 #include "fixture/fixture.h"
+#include "fixture/planned_scene.h"
 #include "objects/procedural.h"
 #include "planner/scale.h"
 
 namespace dtgrasp::planner {
 namespace {
 
-std::shared_ptr<const hand::HandModel> Barrett() {
-  static const auto hand =
-      std::make_shared<const hand::HandModel>(hand::HandModel::Load(hand::HandConfigPath("barrett")));
-  return hand;
-}
+using fixture::Barrett;
+using fixture::WithUpperLevelsMovedOff;
+using Scene = fixture::PlannedScene;
 
-// A procedural object with its simulation model and n = 6 tree, made once per test binary.
-struct Scene {
-  std::unique_ptr<sim::SimModel> model;
-  superquadric::DecompositionTree tree;
-  double decompose_seconds = 0.0;
-};
-
-const Scene& GetScene(const std::string& name) {
-  static std::map<std::string, Scene> scenes;
-  static std::mutex mutex;
-  std::lock_guard<std::mutex> lock(mutex);
-  auto it = scenes.find(name);
-  if (it == scenes.end()) {
-    Scene s;
-    const geometry::TriangleMesh mesh = objects::MakeObject(name);
-    const auto t0 = std::chrono::steady_clock::now();
-    s.tree = superquadric::DecomposeMesh(mesh, PlannerConfig{}.decomposition);
-    s.decompose_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    s.model = std::make_unique<sim::SimModel>(Barrett(), mesh);
-    it = scenes.emplace(name, std::move(s)).first;
-  }
-  return it->second;
-}
+const Scene& GetScene(const std::string& name) { return fixture::GetPlannedScene(name); }
 
 // Defaults with two threads (the tests' limit) and no volumes (seconds each, qhull).
 PlannerConfig TestConfig(Mode mode = Mode::kGreedy, int level = 0) {
@@ -196,32 +173,7 @@ TEST(PlannerTest, ABudgetEndingWhereGreedyStopsAnywayIsNotReportedAsReached) {
   EXPECT_EQ(full_cut.stats.levels.size(), 1u);
 }
 
-// --- the greedy descent ------------------------------------------------------------------
-//
-// On every procedural object the root's candidates already reach ε >= 0.1: the Barrett's
-// open fingers span about 33 cm, so it wraps anything up to the objects' 25 cm, and ε is
-// normalised by the object's max radius, so a part small against the whole never reaches
-// 0.1 however well it is held. The objects tried for a natural root failure (thin-bar
-// dumbbells, plates with a knob, boxes with a handle, spheres and boxes up to 24 cm) either
-// had stable root grasps or put both the root's best ε and the deeper levels' best within
-// 0.01–0.03 of 0.1, where a millimetre of a dimension flips the stopping level. So these
-// tests make the upper levels fail for certain instead: the fits of every node above
-// level K are moved 1 m off the object, as a fit that landed beside its points would be
-// (fits that far off do occur: on MakeDumbbell(0.022, 0.005, 0.23), 4.4 cm wide, the root's
-// semi-axes came out at 24 cm). No part of the hand then comes within 0.4 m of the object
-// (1 m less the fit's size, the 8 cm standoff, the 15 cm travel, the hand's 21 cm reach and
-// the cylinder's 7 cm radius), so all their candidates miss, which the tests check; the
-// nodes from level K on are the real fits, whose candidates reach ε >= 0.1 on the cylinder.
-
-constexpr double kMovedOff = 1.0;  // m along x_O
-
-superquadric::DecompositionTree WithUpperLevelsMovedOff(const superquadric::DecompositionTree& tree, int level) {
-  superquadric::DecompositionTree moved = tree;
-  for (superquadric::DecompositionNode& node : moved.nodes) {
-    if (node.level < level) node.superquadric.X_OS.translation().x() += kMovedOff;
-  }
-  return moved;
-}
+// --- the greedy descent (fixture/planned_scene.h says why the upper levels are moved off) ---
 
 // Evaluations by candidate id.
 std::map<CandidateId, const Evaluation*> ById(const PlanResult& r) {
@@ -448,48 +400,7 @@ TEST(PlannerTest, ReportedGraspsAreDistinctLeadersAndReevaluateTheSame) {
   ExpectStatsConsistent(r, c.threshold);
 }
 
-// Everything but the timings.
-void ExpectSamePlan(const PlanResult& a, const PlanResult& b) {
-  ASSERT_EQ(a.evaluations.size(), b.evaluations.size());
-  for (std::size_t i = 0; i < a.evaluations.size(); ++i) {
-    const Evaluation &x = a.evaluations[i], &y = b.evaluations[i];
-    ASSERT_EQ(x.candidate.id, y.candidate.id) << i;
-    EXPECT_EQ(x.result.status, y.result.status) << i;
-    EXPECT_EQ(x.result.epsilon, y.result.epsilon) << i;
-    EXPECT_EQ(x.result.X_OH.matrix(), y.result.X_OH.matrix()) << i;
-    EXPECT_EQ(x.result.joint_values, y.result.joint_values) << i;
-  }
-  EXPECT_EQ(a.ranking, b.ranking);
-  ASSERT_EQ(a.grasps.size(), b.grasps.size());
-  for (std::size_t k = 0; k < a.grasps.size(); ++k) {
-    const Grasp &x = a.grasps[k], &y = b.grasps[k];
-    EXPECT_EQ(x.id, y.id) << k;
-    EXPECT_EQ(x.epsilon, y.epsilon) << k;
-    EXPECT_EQ(x.volume, y.volume) << k;
-    EXPECT_EQ(x.cluster_size, y.cluster_size) << k;
-    EXPECT_EQ(x.result.X_OH.matrix(), y.result.X_OH.matrix()) << k;
-    EXPECT_EQ(x.result.joint_values, y.result.joint_values) << k;
-    ASSERT_EQ(x.result.contacts.size(), y.result.contacts.size()) << k;
-    for (std::size_t j = 0; j < x.result.contacts.size(); ++j) {
-      EXPECT_EQ(x.result.contacts[j].p_OC, y.result.contacts[j].p_OC);
-      EXPECT_EQ(x.result.contacts[j].link, y.result.contacts[j].link);
-    }
-  }
-  ASSERT_EQ(a.stats.levels.size(), b.stats.levels.size());
-  for (std::size_t l = 0; l < a.stats.levels.size(); ++l) {
-    const LevelStats &x = a.stats.levels[l], &y = b.stats.levels[l];
-    EXPECT_EQ(x.nodes, y.nodes);
-    EXPECT_EQ(x.generated, y.generated);
-    EXPECT_EQ(x.simulated, y.simulated);
-    EXPECT_EQ(x.start_in_collision, y.start_in_collision);
-    EXPECT_EQ(x.missed, y.missed);
-    EXPECT_EQ(x.not_force_closure, y.not_force_closure);
-    EXPECT_EQ(x.stable, y.stable);
-    EXPECT_EQ(x.best_epsilon, y.best_epsilon);
-  }
-  EXPECT_EQ(a.stats.distinct, b.stats.distinct);
-  EXPECT_EQ(a.stats.distinct_stable, b.stats.distinct_stable);
-}
+using fixture::ExpectSamePlan;
 
 TEST(PlannerTest, ResultIsTheSameWithOneAndTwoThreadsAndAcrossRuns) {
   const Scene& scene = GetScene("mug");

@@ -1,0 +1,88 @@
+#include "pipeline/collector.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace dtgrasp::pipeline {
+
+void Collector::StartJob(const std::string& id, const planner::PlannerConfig& config) {
+  config.Validate();
+  if (HasJob(id)) return;
+  jobs_[id].config = config;
+}
+
+void Collector::Reset(const std::string& id) {
+  const auto it = jobs_.find(id);
+  if (it == jobs_.end()) return;
+  it->second.results.clear();
+  it->second.per_round.clear();
+  it->second.report.reset();
+}
+
+std::size_t Collector::OnResults(const std::string& id, int round, const std::vector<planner::Evaluation>& results) {
+  const auto it = jobs_.find(id);
+  if (it == jobs_.end() || round < 1) return 0;
+  Job& job = it->second;
+  std::size_t added = 0;
+  for (const planner::Evaluation& e : results) {
+    if (!job.results.emplace(std::make_pair(round, e.candidate.id), e).second) continue;
+    if (job.per_round.size() < static_cast<std::size_t>(round)) job.per_round.resize(round, 0);
+    ++job.per_round[static_cast<std::size_t>(round - 1)];
+    ++added;
+  }
+  return added;
+}
+
+void Collector::OnReport(const RoundsReport& report) {
+  const auto it = jobs_.find(report.job);
+  if (it == jobs_.end()) return;
+  it->second.report = report;
+}
+
+std::size_t Collector::Missing(const Job& job) {
+  if (!job.report) return 0;
+  std::size_t missing = 0;
+  for (std::size_t r = 0; r < job.report->levels.size(); ++r) {
+    const std::size_t in = r < job.per_round.size() ? job.per_round[r] : 0;
+    const std::size_t due = job.report->levels[r].simulated;
+    if (in < due) missing += due - in;
+  }
+  return missing;
+}
+
+std::optional<CollectedProgress> Collector::Progress(const std::string& id) const {
+  const auto it = jobs_.find(id);
+  if (it == jobs_.end()) return std::nullopt;
+  const Job& job = it->second;
+  CollectedProgress p;
+  p.results = job.results.size();
+  for (const auto& [key, e] : job.results) {
+    if (!e.force_closure()) continue;
+    p.best_epsilon = std::max(p.best_epsilon, e.epsilon());
+    if (e.epsilon() >= job.config.threshold) ++p.stable;
+  }
+  p.missing = Missing(job);
+  p.ready = job.report && job.report->complete && p.missing == 0;
+  return p;
+}
+
+planner::PlanResult Collector::Finish(const std::string& id) const {
+  const std::optional<CollectedProgress> progress = Progress(id);
+  if (!progress || !progress->ready) {
+    throw std::logic_error("Collector::Finish: job " + id + " is not ready to rank");
+  }
+  const Job& job = jobs_.at(id);
+  const RoundsReport& report = *job.report;
+  // Planning order: round, then candidate id (the map's order). Only the reported rounds:
+  // results of a round a restarted candidates service never reached do not belong.
+  std::vector<planner::Evaluation> evaluations;
+  for (const auto& [key, e] : job.results) {
+    if (key.first <= static_cast<int>(report.levels.size())) evaluations.push_back(e);
+  }
+  planner::PlanStats stats = planner::SumRounds(report.levels);
+  stats.greedy_stopped = report.greedy_stopped;
+  stats.budget_reached = report.budget_reached;
+  return planner::RankAndCluster(std::move(evaluations), std::move(stats), job.config);
+}
+
+}  // namespace dtgrasp::pipeline

@@ -1,0 +1,70 @@
+#pragma once
+// The ranker's logic, without DDS: collects a job's simulation results keyed by (round,
+// candidate) — a duplicate is harmless, nothing is counted twice — and, once the
+// candidates service reports the plan complete and every simulated candidate's result is
+// in, runs the planner's final stages (planner::SumRounds, planner::RankAndCluster) on
+// them in planning order: the same ranked grasps as planner::Plan.
+//
+// Not thread-safe: one thread owns a Collector.
+
+#include <cstddef>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "pipeline/coordinator.h"
+#include "planner/planner.h"
+
+namespace dtgrasp::pipeline {
+
+/// A job's progress as the ranker sees it (for JobStatus).
+struct CollectedProgress {
+  std::size_t results = 0;   ///< distinct results in
+  std::size_t stable = 0;    ///< of them force closure with ε >= threshold
+  double best_epsilon = 0.0;
+  /// Results still due for the rounds the last report lists as completed (0 once they
+  /// are in): results lost on the way, when they stay due long after the report.
+  std::size_t missing = 0;
+  bool ready = false;  ///< Finish may be called
+};
+
+class Collector {
+ public:
+  /// Starts collecting for `job` planned with `config`; a job already known is kept
+  /// (its results stay). Throws std::invalid_argument for a bad config.
+  void StartJob(const std::string& job, const planner::PlannerConfig& config);
+  bool HasJob(const std::string& job) const { return jobs_.count(job) > 0; }
+  bool RemoveJob(const std::string& job) { return jobs_.erase(job) > 0; }
+  /// Forgets the job's results and report (they were lost: the job is planned again).
+  void Reset(const std::string& job);
+
+  /// Adds results of round `round` (1-based); returns how many were new. Results for an
+  /// unknown job are dropped (0).
+  std::size_t OnResults(const std::string& job, int round, const std::vector<planner::Evaluation>& results);
+  /// The candidates service's latest report for the job (replaces the previous one).
+  void OnReport(const RoundsReport& report);
+
+  /// Progress of the job, or nullopt for an unknown job.
+  std::optional<CollectedProgress> Progress(const std::string& job) const;
+
+  /// The plan: evaluations of the reported rounds in planning order (round, then
+  /// candidate id), the statistics summed from the report's rounds, ranked and clustered
+  /// (no volumes: planner::AddVolumes). Throws std::logic_error unless
+  /// Progress(job)->ready.
+  planner::PlanResult Finish(const std::string& job) const;
+
+ private:
+  struct Job {
+    planner::PlannerConfig config;
+    std::map<std::pair<int, planner::CandidateId>, planner::Evaluation> results;
+    std::vector<std::size_t> per_round;  // results in, by round - 1
+    std::optional<RoundsReport> report;
+  };
+  static std::size_t Missing(const Job& job);
+
+  std::map<std::string, Job> jobs_;
+};
+
+}  // namespace dtgrasp::pipeline

@@ -1,0 +1,131 @@
+#pragma once
+// The candidates service's logic, without DDS: each job's planner stages (planner::Planning:
+// generate a round's candidates, merge its results, take the greedy decision) wired to
+// the work bookkeeping (dispatch::Dispatcher: batches, credit, deadlines, lost workers,
+// de-duplication). The service only decodes samples into these calls and publishes what
+// they return.
+//
+// Rounds: a job's rounds are numbered 1, 2, ... in planning order (dispatch::RoundId =
+// planner::Round::index + 1); a round's items are its candidates in id order. A round
+// completes when every item has a result, whoever computed it; its results go to
+// Planning::CompleteRound in candidate order, so the job's plan is Plan's whatever the
+// workers did. A round with no candidates completes at once.
+//
+// Not thread-safe: one thread (the service's DDS loop) owns a Coordinator.
+
+#include <cstddef>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dispatch/dispatcher.h"
+#include "planner/planner.h"
+#include "superquadric/decomposition.h"
+
+namespace dtgrasp::pipeline {
+
+/// Where a job's plan stands: what the candidates service publishes for the ranker and
+/// the monitors after each change.
+struct RoundsReport {
+  std::string job;
+  /// Counters of every completed round, in planning order (planner::LevelStats).
+  std::vector<planner::LevelStats> levels;
+  int planned_rounds = 0;  ///< rounds at most
+  bool complete = false;   ///< no round follows: the ranker may rank once it has every result
+  bool greedy_stopped = false;
+  bool budget_reached = false;
+  /// The round in progress (0 when none): its number, level, candidates and results in.
+  int round = 0;
+  int level = 0;
+  std::size_t round_candidates = 0;
+  std::size_t round_done = 0;
+};
+
+/// A batch to publish to one worker: the assignment and its candidates (items in order).
+struct WorkBatch {
+  dispatch::Assignment assignment;
+  int level = 1;
+  std::vector<planner::Candidate> candidates;
+};
+
+/// What one batch of results did.
+struct ResultsOutcome {
+  std::size_t new_results = 0;
+  std::size_t duplicates = 0;
+  /// Results refused: unknown job, round, batch or candidate, or a candidate that is not
+  /// the one the round has at that place. `problem` says the first.
+  std::size_t rejected = 0;
+  std::string problem;
+  bool round_complete = false;  ///< a round completed (the next one, if any, is dispatched)
+  bool job_complete = false;    ///< the job's last round completed: Report(job).complete
+  /// The next round could not be made (planner::CandidateLimitError): the job failed with
+  /// this message and is forgotten.
+  std::string failed;
+};
+
+class Coordinator {
+ public:
+  /// Throws std::invalid_argument for a bad dispatch config.
+  explicit Coordinator(const dispatch::DispatchConfig& config = {});
+
+  /// Starts planning `job`: makes its first round and queues it. Throws what
+  /// planner::Planning throws (std::invalid_argument for a bad config or tree,
+  /// planner::CandidateLimitError) and std::logic_error for a job already running;
+  /// nothing is kept then.
+  void StartJob(const std::string& job, superquadric::DecompositionTree tree, planner::PlannerConfig config,
+                const hand::GraspSettings& settings, dispatch::Time now);
+  bool HasJob(const std::string& job) const { return jobs_.count(job) > 0; }
+  /// Drops the job's work (cancel, or start over: StartJob may follow). False if unknown.
+  bool CancelJob(const std::string& job);
+  /// Forgets a complete job. False if unknown.
+  bool RemoveJob(const std::string& job);
+  /// Jobs known, by id.
+  std::vector<std::string> Jobs() const;
+
+  /// Network input about workers: passed to the Dispatcher (see dispatcher.h).
+  bool WorkerStatus(const dispatch::WorkerId& worker, std::uint32_t slots, dispatch::Time now) {
+    return dispatcher_.WorkerStatus(worker, slots, now);
+  }
+  std::vector<dispatch::Event> WorkerLost(const dispatch::WorkerId& worker) { return dispatcher_.WorkerLost(worker); }
+  std::vector<dispatch::Event> WorkerGone(const dispatch::WorkerId& worker) { return dispatcher_.WorkerGone(worker); }
+  std::vector<dispatch::Event> Expire(dispatch::Time now) { return dispatcher_.Expire(now); }
+  std::optional<dispatch::Time> NextDeadline() const { return dispatcher_.NextDeadline(); }
+
+  /// The batches to publish now (Dispatcher::Assign), with their candidates.
+  std::vector<WorkBatch> Assign(dispatch::Time now);
+
+  /// Results of one batch (network input: never throws for bad values). `results[i]` is
+  /// the evaluation of a candidate the worker was given; each is matched to its round item
+  /// by candidate id. When the round completes, it goes to the job's Planning and the
+  /// next round is queued.
+  ResultsOutcome OnResults(const dispatch::WorkerId& worker, const std::string& job, dispatch::RoundId round,
+                           dispatch::BatchId batch, dispatch::Epoch epoch,
+                           const std::vector<planner::Evaluation>& results, dispatch::Time now);
+
+  /// The job's report, or nullopt for an unknown job.
+  std::optional<RoundsReport> Report(const std::string& job) const;
+
+  const dispatch::Dispatcher& dispatcher() const { return dispatcher_; }
+
+ private:
+  struct Job {
+    superquadric::DecompositionTree tree;
+    planner::PlannerConfig config;
+    std::unique_ptr<planner::Planning> planning;  // refers to tree and config: Job never moves
+    std::optional<planner::Round> round;          // in progress
+    std::map<planner::CandidateId, std::size_t> item_of;
+    std::vector<std::optional<sim::EvalResult>> results;
+    std::size_t done = 0;
+    dispatch::Time started;
+  };
+  /// Completes rounds with every result in and queues the next non-empty one; returns a
+  /// failure message when a round cannot be made.
+  std::string Advance(const std::string& id, Job& job, dispatch::Time now);
+
+  dispatch::Dispatcher dispatcher_;
+  std::map<std::string, std::unique_ptr<Job>> jobs_;
+};
+
+}  // namespace dtgrasp::pipeline

@@ -1,0 +1,287 @@
+// The distributed pipeline's logic in one process, without DDS: a Coordinator (the
+// candidates service), a Collector (the ranker) and simulated workers that evaluate
+// batches, vanish, stall and come back, answer twice, or join late — on a simulated
+// clock. The ranked grasps must be exactly planner::Plan's.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "fixture/fixture.h"
+#include "fixture/planned_scene.h"
+#include "objects/procedural.h"
+#include "pipeline/collector.h"
+#include "pipeline/coordinator.h"
+#include "planner/planner.h"
+
+namespace dtgrasp::pipeline {
+namespace {
+
+using namespace std::chrono_literals;
+
+using Scene = fixture::PlannedScene;
+using fixture::WithUpperLevelsMovedOff;
+
+const Scene& GetScene(const std::string& name) { return fixture::GetPlannedScene(name); }
+
+planner::PlannerConfig Config(planner::Mode mode, std::size_t budget = 0) {
+  planner::PlannerConfig c;
+  c.mode = mode;
+  c.threads = 1;
+  c.top = 5;
+  c.max_simulations = budget;
+  return c;
+}
+
+// The plans must be the same in everything (fixture::ExpectSamePlan), and so must the
+// flags and totals the ranker sums from the candidates service's report.
+void ExpectSameGrasps(const planner::PlanResult& a, const planner::PlanResult& b) {
+  fixture::ExpectSamePlan(a, b);
+  EXPECT_EQ(a.stats.generated, b.stats.generated);
+  EXPECT_EQ(a.stats.simulated, b.stats.simulated);
+  EXPECT_EQ(a.stats.force_closure, b.stats.force_closure);
+  EXPECT_EQ(a.stats.stable, b.stats.stable);
+  EXPECT_EQ(a.stats.best_epsilon, b.stats.best_epsilon);
+  EXPECT_EQ(a.stats.greedy_stopped, b.stats.greedy_stopped);
+  EXPECT_EQ(a.stats.budget_reached, b.stats.budget_reached);
+}
+
+// A worker process: holds the batches sent to it and answers one per step.
+struct Worker {
+  std::string id;
+  std::unique_ptr<sim::SimData> data;
+  std::deque<WorkBatch> held;
+  bool alive = true;
+  int stalled_until = -1;  // step at which a stopped worker resumes
+};
+
+struct JobUnderTest {
+  std::string id;
+  const Scene* scene = nullptr;
+  superquadric::DecompositionTree tree;
+  planner::PlannerConfig config;
+};
+
+// What happens to the workers on the way.
+struct Faults {
+  int kill_at = -1;         // step at which worker w1 is killed (its batches are lost)
+  int stall_at = -1;        // step at which w2 stops, for stall_steps steps
+  int stall_steps = 0;
+  int late_join_at = -1;    // step at which w3 starts
+  double duplicate = 0.0;   // probability that a batch's results are delivered twice
+};
+
+struct Distributed {
+  std::map<std::string, planner::PlanResult> plans;  // by job, as the ranker makes them
+  std::size_t rejected = 0;    // results refused by the coordinator (late answers to finished rounds)
+  std::size_t duplicates = 0;  // results it had already
+  std::size_t workers_lost = 0;      // Expire's kWorkerLost events
+  std::size_t deadlines_passed = 0;  // Expire's kDeadlinePassed events
+};
+
+// Runs the jobs through Coordinator, simulated workers and Collector; returns each job's
+// plan as the ranker makes it (volumes added as the ranker does).
+Distributed RunDistributed(const std::vector<JobUnderTest>& jobs, int workers,
+                                                          const Faults& faults, std::uint32_t seed) {
+  dispatch::DispatchConfig dc;
+  dc.batch_size = 8;
+  dc.deadline_base = 2s;
+  dc.deadline_per_item = 100ms;
+  dc.worker_timeout = 1s;
+  Coordinator coordinator(dc);
+  Collector collector;
+  std::mt19937 rng(seed);
+  dispatch::Time now{};
+  std::map<std::string, const JobUnderTest*> by_id;
+  for (const JobUnderTest& j : jobs) {
+    by_id[j.id] = &j;
+    collector.StartJob(j.id, j.config);
+    coordinator.StartJob(j.id, j.tree, j.config, j.scene->model->hand().settings(), now);
+    collector.OnReport(*coordinator.Report(j.id));
+  }
+  std::vector<Worker> pool;
+  const auto add_worker = [&](const std::string& id) { pool.push_back(Worker{id, nullptr, {}, true, -1}); };
+  for (int w = 1; w <= workers; ++w) add_worker("w" + std::to_string(w));
+
+  Distributed distributed;
+  std::map<std::string, planner::PlanResult>& out = distributed.plans;
+  for (int step = 0; out.size() < jobs.size(); ++step) {
+    if (step > 100000) {
+      ADD_FAILURE() << "the jobs did not finish";
+      break;
+    }
+    now += 50ms;
+    if (step == faults.kill_at && !pool.empty()) pool.front().alive = false;  // kill -9: batches lost
+    if (step == faults.stall_at && pool.size() > 1) pool[1].stalled_until = step + faults.stall_steps;
+    if (step == faults.late_join_at) add_worker("w-late");
+    for (Worker& w : pool) {
+      if (w.alive && w.stalled_until < step) coordinator.WorkerStatus(w.id, 2, now);
+    }
+    for (const dispatch::Event& e : coordinator.Expire(now)) {
+      distributed.workers_lost += e.kind == dispatch::Event::Kind::kWorkerLost;
+      distributed.deadlines_passed += e.kind == dispatch::Event::Kind::kDeadlinePassed;
+    }
+    for (WorkBatch& b : coordinator.Assign(now)) {
+      for (Worker& w : pool) {
+        if (w.id == b.assignment.worker && w.alive) w.held.push_back(std::move(b));
+      }
+    }
+    for (Worker& w : pool) {
+      if (!w.alive || w.stalled_until >= step || w.held.empty()) continue;
+      WorkBatch b = std::move(w.held.front());
+      w.held.pop_front();
+      const JobUnderTest& job = *by_id.at(b.assignment.job);
+      if (!w.data || w.data->model() != job.scene->model.get()) {
+        w.data = std::make_unique<sim::SimData>(*job.scene->model);
+      }
+      std::vector<planner::Evaluation> results;
+      for (const planner::Candidate& c : b.candidates) {
+        results.push_back({c, planner::EvaluateCandidate(*job.scene->model, *w.data, c, job.config)});
+      }
+      const int copies = std::bernoulli_distribution(faults.duplicate)(rng) ? 2 : 1;
+      for (int k = 0; k < copies; ++k) {
+        const dispatch::Assignment& a = b.assignment;
+        const ResultsOutcome r = coordinator.OnResults(w.id, a.job, a.round, a.batch, a.epoch, results, now);
+        EXPECT_TRUE(r.failed.empty()) << r.failed;
+        distributed.rejected += r.rejected;
+        distributed.duplicates += r.duplicates;
+        collector.OnResults(a.job, static_cast<int>(a.round), results);
+        if (const auto report = coordinator.Report(a.job)) collector.OnReport(*report);
+      }
+    }
+    for (const JobUnderTest& j : jobs) {
+      if (out.count(j.id) > 0) continue;
+      const auto p = collector.Progress(j.id);
+      if (!p || !p->ready) continue;
+      planner::PlanResult r = collector.Finish(j.id);
+      planner::AddVolumes(*j.scene->model, r, 1);
+      out.emplace(j.id, std::move(r));
+      coordinator.RemoveJob(j.id);
+    }
+  }
+  return distributed;
+}
+
+TEST(PipelineTest, OneWorkerGivesPlansResult) {
+  const Scene& mug = GetScene("mug");
+  const JobUnderTest job{"mug-full", &mug, mug.tree, Config(planner::Mode::kFull)};
+  const Distributed d = RunDistributed({job}, 1, Faults{}, 1);
+  EXPECT_EQ(d.rejected, 0u);
+  EXPECT_EQ(d.duplicates, 0u);
+  EXPECT_EQ(d.workers_lost, 0u);
+  EXPECT_EQ(d.deadlines_passed, 0u);
+  const auto& out = d.plans;
+  ASSERT_EQ(out.count(job.id), 1u);
+  const planner::PlanResult plan = planner::Plan(*mug.model, mug.tree, job.config);
+  ASSERT_FALSE(plan.grasps.empty());
+  ExpectSameGrasps(plan, out.at(job.id));
+}
+
+TEST(PipelineTest, WorkersLostStalledDuplicatedAndLateGiveExactlyPlansResultForTwoJobsAtOnce) {
+  const Scene& mug = GetScene("mug");
+  const Scene& cylinder = GetScene("cylinder");
+  const std::vector<JobUnderTest> jobs = {
+      {"mug-full", &mug, mug.tree, Config(planner::Mode::kFull)},
+      // greedy descends three levels on the moved-off tree
+      {"cylinder-greedy", &cylinder, WithUpperLevelsMovedOff(cylinder.tree, 3), Config(planner::Mode::kGreedy)},
+      {"mug-budget", &mug, mug.tree, Config(planner::Mode::kFull, 300)},
+  };
+  Faults faults;
+  faults.kill_at = 5;
+  faults.stall_at = 8;
+  faults.stall_steps = 120;  // 6 s: past the deadlines and the worker timeout, then it answers late
+  faults.late_join_at = 20;
+  faults.duplicate = 0.2;
+  const Distributed d = RunDistributed(jobs, 3, faults, 42);
+  // The faults happened: the killed and the stopped worker were declared lost, and the
+  // stopped one's late answers were duplicates or refused.
+  EXPECT_GE(d.workers_lost, 2u);
+  EXPECT_GT(d.duplicates + d.rejected, 0u);
+  const auto& out = d.plans;
+  for (const JobUnderTest& job : jobs) {
+    SCOPED_TRACE(job.id);
+    ASSERT_EQ(out.count(job.id), 1u);
+    const planner::PlanResult plan = planner::Plan(*job.scene->model, job.tree, job.config);
+    ExpectSameGrasps(plan, out.at(job.id));
+  }
+  EXPECT_EQ(out.at("cylinder-greedy").stats.levels.size(), 3u);
+  EXPECT_TRUE(out.at("cylinder-greedy").stats.greedy_stopped);
+  EXPECT_TRUE(out.at("mug-budget").stats.budget_reached);
+}
+
+TEST(PipelineTest, ResultsForUnknownJobsRoundsAndCandidatesAreRejectedNotCounted) {
+  const Scene& sphere = GetScene("sphere");
+  Coordinator coordinator;
+  const dispatch::Time now{};
+  coordinator.StartJob("s", sphere.tree, Config(planner::Mode::kFull), sphere.model->hand().settings(), now);
+  coordinator.WorkerStatus("w", 1, now);
+  const std::vector<WorkBatch> batches = coordinator.Assign(now);
+  ASSERT_EQ(batches.size(), 1u);
+  const dispatch::Assignment& a = batches.front().assignment;
+  planner::Evaluation e{batches.front().candidates.front(), sim::EvalResult{}};
+
+  ResultsOutcome r = coordinator.OnResults("w", "nope", a.round, a.batch, a.epoch, {e}, now);
+  EXPECT_EQ(r.rejected, 1u);
+  EXPECT_NE(r.problem.find("unknown job nope"), std::string::npos) << r.problem;
+  r = coordinator.OnResults("w", "s", a.round + 1, a.batch, a.epoch, {e}, now);
+  EXPECT_EQ(r.rejected, 1u);
+  EXPECT_NE(r.problem.find("round 2 is not the round in progress"), std::string::npos) << r.problem;
+  planner::Evaluation stranger = e;
+  stranger.candidate.id.point = 1 << 20;
+  r = coordinator.OnResults("w", "s", a.round, a.batch, a.epoch, {stranger}, now);
+  EXPECT_EQ(r.rejected, 1u);
+  EXPECT_NE(r.problem.find("has no candidate"), std::string::npos) << r.problem;
+  // The right one counts once.
+  r = coordinator.OnResults("w", "s", a.round, a.batch, a.epoch, {e, e}, now);
+  EXPECT_EQ(r.new_results, 1u);
+  EXPECT_EQ(r.duplicates, 1u);
+  EXPECT_EQ(coordinator.Report("s")->round_done, 1u);
+}
+
+TEST(PipelineTest, CollectorIsReadyOnlyWithACompleteReportAndEveryResult) {
+  Collector collector;
+  const planner::PlannerConfig config = Config(planner::Mode::kFull);
+  collector.StartJob("j", config);
+  planner::Evaluation e;
+  e.candidate.id = {0, 3, 1};
+  e.result.status = sim::EvalStatus::kGrasped;
+  e.result.force_closure = true;
+  e.result.epsilon = 0.25;
+  EXPECT_EQ(collector.OnResults("j", 1, {e, e}), 1u);
+  EXPECT_EQ(collector.OnResults("unknown", 1, {e}), 0u);
+  RoundsReport report;
+  report.job = "j";
+  report.levels.resize(1);
+  report.levels[0].simulated = 2;
+  report.complete = true;
+  collector.OnReport(report);
+  EXPECT_EQ(collector.Progress("j")->missing, 1u);
+  EXPECT_FALSE(collector.Progress("j")->ready);
+  DTGRASP_EXPECT_THROWS_MESSAGE(collector.Finish("j"), std::logic_error, "not ready");
+  planner::Evaluation f = e;
+  f.candidate.id = {0, 1, 0};
+  f.result.epsilon = 0.5;
+  EXPECT_EQ(collector.OnResults("j", 1, {f}), 1u);
+  const CollectedProgress p = *collector.Progress("j");
+  EXPECT_TRUE(p.ready);
+  EXPECT_EQ(p.best_epsilon, 0.5);
+  EXPECT_EQ(p.stable, 2u);
+  const planner::PlanResult r = collector.Finish("j");
+  ASSERT_EQ(r.evaluations.size(), 2u);
+  EXPECT_EQ(r.evaluations[0].candidate.id, (planner::CandidateId{0, 1, 0}));  // planning order: by id
+  ASSERT_FALSE(r.grasps.empty());
+  EXPECT_EQ(r.grasps.front().epsilon, 0.5);
+  collector.Reset("j");
+  EXPECT_EQ(collector.Progress("j")->results, 0u);
+  EXPECT_FALSE(collector.Progress("j")->ready);
+}
+
+}  // namespace
+}  // namespace dtgrasp::pipeline
