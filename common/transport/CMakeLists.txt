@@ -2,6 +2,7 @@
 add_library(dtgrasp_transport
   dds.cpp
   qos.cpp
+  waitset.cpp
 )
 add_library(dtgrasp::transport ALIAS dtgrasp_transport)
 target_include_directories(dtgrasp_transport PUBLIC ${PROJECT_SOURCE_DIR}/common)

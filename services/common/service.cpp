@@ -1,0 +1,86 @@
+#include "service.h"
+
+#include <pthread.h>
+#include <signal.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <exception>
+#include <iostream>
+#include <sstream>
+
+namespace dtgrasp::service {
+
+namespace {
+
+sigset_t StopSignals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  return set;
+}
+
+}  // namespace
+
+StopSignal::StopSignal() {
+  const sigset_t set = StopSignals();
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  thread_ = std::thread([this] { Wait(); });
+}
+
+StopSignal::~StopSignal() {
+  closing_ = true;
+  // Wake the waiting thread with a signal it waits for; it sees closing_ and ends.
+  pthread_kill(thread_.native_handle(), SIGTERM);
+  thread_.join();
+}
+
+void StopSignal::Wait() {
+  const sigset_t set = StopSignals();
+  for (;;) {
+    int sig = 0;
+    if (sigwait(&set, &sig) != 0) continue;
+    if (closing_) return;
+    signal_ = sig;
+    requested_ = true;
+    if (transport::GuardCondition* guard = guard_.load()) guard->Trigger();
+  }
+}
+
+void StopSignal::Attach(transport::GuardCondition* guard) {
+  guard_ = guard;
+  if (guard != nullptr && requested_) guard->Trigger();
+}
+
+std::int64_t NowMicros() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+void Log(std::string_view service, std::string_view job, std::string_view message) {
+  const std::int64_t us = NowMicros();
+  const std::time_t seconds = static_cast<std::time_t>(us / 1000000);
+  std::tm utc{};
+  gmtime_r(&seconds, &utc);
+  char stamp[64];
+  std::snprintf(stamp, sizeof stamp, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", utc.tm_year + 1900, utc.tm_mon + 1,
+                utc.tm_mday, utc.tm_hour, utc.tm_min, utc.tm_sec, static_cast<int>(us / 1000 % 1000));
+  std::ostringstream line;
+  line << stamp << " " << service;
+  if (!job.empty()) line << " job=" << job;
+  line << " " << message << "\n";
+  std::cerr << line.str() << std::flush;
+}
+
+int Run(std::string_view service, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    Log(service, "", std::string("error: ") + e.what());
+    return 1;
+  }
+}
+
+}  // namespace dtgrasp::service

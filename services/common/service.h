@@ -1,0 +1,57 @@
+#pragma once
+// What every dtgrasp service does the same way: stop cleanly on SIGINT/SIGTERM (waking
+// its waitset, never from a signal handler), log one line per event with the job id,
+// read the time as the messages carry it, and turn any error at the top into one line
+// and exit code 1.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <thread>
+
+#include "transport/waitset.h"
+
+namespace dtgrasp::service {
+
+/// Blocks SIGINT and SIGTERM in the process and waits for them on a thread of its own
+/// (sigwait), so no Cyclone call ever runs in a signal handler. Make it first in main,
+/// before the participant: threads started later (Cyclone's) inherit the blocked mask.
+/// One per process.
+class StopSignal {
+ public:
+  StopSignal();
+  ~StopSignal();
+  StopSignal(const StopSignal&) = delete;
+  StopSignal& operator=(const StopSignal&) = delete;
+
+  /// Triggers `guard` on a signal (at once if one came already). `guard` must outlive
+  /// the StopSignal or be detached by Attach(nullptr).
+  void Attach(transport::GuardCondition* guard);
+  /// A signal came: the service should stop.
+  bool requested() const { return requested_.load(); }
+  /// The signal's number (0 before one came).
+  int signal() const { return signal_.load(); }
+
+ private:
+  void Wait();
+
+  std::atomic<bool> requested_{false};
+  std::atomic<int> signal_{0};
+  std::atomic<bool> closing_{false};
+  std::atomic<transport::GuardCondition*> guard_{nullptr};
+  std::thread thread_;
+};
+
+/// Microseconds since the Unix epoch (UTC), as the messages' stamp_us.
+std::int64_t NowMicros();
+
+/// One line on stderr: "<UTC time> <service> [job=<job>] <message>".
+void Log(std::string_view service, std::string_view job, std::string_view message);
+
+/// Runs `body` and returns its exit code; an exception escaping it is logged as
+/// "<service> error: <what>" and gives exit code 1.
+int Run(std::string_view service, const std::function<int()>& body);
+
+}  // namespace dtgrasp::service
