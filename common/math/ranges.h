@@ -1,6 +1,6 @@
 #pragma once
 // The ranges of the planning parameters that are part of dtgrasp's interface: the fields
-// of the IDL's PlanParams (idl/dtgrasp.idl) and their counterparts in the libraries'
+// of the IDL's PlanParams (idl/job.idl) and their counterparts in the libraries'
 // configs. Each range is defined here once: the Validate() functions check it and print
 // it in their errors, the IDL comments state it, and tests/docs/ranges_test.cpp checks
 // that the IDL states exactly these.
@@ -26,6 +26,7 @@ struct Range {
   /// The interval as the docs and errors write it: "[1, 64]", "[0, inf)", "(0, 10]".
   std::string ToString() const {
     std::ostringstream s;
+    s.precision(15);  // 1000000, not 1e+06
     s << (min_open ? "(" : "[") << min << ", ";
     if (std::isinf(max)) {
       s << "inf";
@@ -52,8 +53,25 @@ inline constexpr Range kTopRange{0, kInf, false, true};
 /// Coulomb friction coefficient of the simulation's quality (sim::EvalRequest::mu,
 /// planner::PlannerConfig::simulation.mu; IDL PlanParams.friction_mu); 0 = frictionless.
 inline constexpr Range kFrictionMuRange{0, 10};
-/// Edges of each linearised friction cone (quality::QualityRequest::cone_edges; IDL
-/// PlanParams.friction_cone_edges).
+/// Edges of each linearised friction cone (quality::QualityRequest::cone_edges). Not a
+/// job parameter: the planner's quality always uses the default, 8.
 inline constexpr Range kFrictionConeEdgesRange{3, 1000};
+/// Distance between neighbouring approach points, m (planner::CandidateConfig::spacing;
+/// IDL PlanParams.spacing).
+inline constexpr Range kSpacingRange{0, kInf, true, true};
+/// Start distance of the hand off the superquadric surface, m
+/// (planner::CandidateConfig::standoff; IDL PlanParams.standoff).
+inline constexpr Range kStandoffRange{0, 1};
+/// Surface points sampled for the decomposition
+/// (superquadric::DecompositionConfig::sample_points; IDL PlanParams.sample_points).
+inline constexpr Range kSamplePointsRange{100, 1e6};
+/// Counts whose 0 means "no limit" (planner::PlannerConfig::max_simulations and
+/// max_candidates; IDL PlanParams.max_simulations and max_candidates).
+inline constexpr Range kLimitRange{0, kInf, false, true};
+/// Distinct-grasp tolerances (planner::DistinctConfig; IDL PlanParams.position_tolerance,
+/// angle_tolerance_deg, joint_tolerance_deg): m, degrees, degrees.
+inline constexpr Range kPositionToleranceRange{0, 1};
+inline constexpr Range kAngleToleranceDegRange{0, 180};
+inline constexpr Range kJointToleranceDegRange{0, 360};
 
 }  // namespace dtgrasp::math

@@ -1,5 +1,6 @@
 #include "planner/candidates.h"
 #include "math/errors.h"
+#include "math/ranges.h"
 
 #include <cmath>
 #include <numbers>
@@ -29,8 +30,12 @@ std::uint64_t CandidateId::Key() const {
 }
 
 void CandidateConfig::Validate() const {
-  if (!(std::isfinite(spacing) && spacing > 0.0)) math::ThrowOutOfRange(kConfig, "spacing", spacing, "(0, inf) m");
-  if (!(standoff >= 0.0 && standoff <= 1.0)) math::ThrowOutOfRange(kConfig, "standoff", standoff, "[0, 1] m");
+  if (!math::kSpacingRange.Contains(spacing)) {
+    math::ThrowOutOfRange(kConfig, "spacing", spacing, math::kSpacingRange.ToString() + " m");
+  }
+  if (!math::kStandoffRange.Contains(standoff)) {
+    math::ThrowOutOfRange(kConfig, "standoff", standoff, math::kStandoffRange.ToString() + " m");
+  }
   if (!(min_cross >= 0.0 && min_cross < 1.0)) math::ThrowOutOfRange(kConfig, "min_cross", min_cross, "[0, 1)");
   if (!(duplicate_thumb_deg >= 0.0 && duplicate_thumb_deg < 90.0)) {
     math::ThrowOutOfRange(kConfig, "duplicate_thumb_deg", duplicate_thumb_deg, "[0, 90) deg");

@@ -1,5 +1,6 @@
 #include "planner/ranking.h"
 #include "math/errors.h"
+#include "math/ranges.h"
 
 #include <algorithm>
 #include <cmath>
@@ -19,14 +20,17 @@ constexpr std::string_view kConfig = "DistinctConfig";  // the struct Validate()
 }  // namespace
 
 void DistinctConfig::Validate() const {
-  if (!(position_tolerance >= 0.0 && position_tolerance <= 1.0)) {
-    math::ThrowOutOfRange(kConfig, "position_tolerance", position_tolerance, "[0, 1] m");
+  if (!math::kPositionToleranceRange.Contains(position_tolerance)) {
+    math::ThrowOutOfRange(kConfig, "position_tolerance", position_tolerance,
+                          math::kPositionToleranceRange.ToString() + " m");
   }
-  if (!(angle_tolerance_deg >= 0.0 && angle_tolerance_deg <= 180.0)) {
-    math::ThrowOutOfRange(kConfig, "angle_tolerance_deg", angle_tolerance_deg, "[0, 180] deg");
+  if (!math::kAngleToleranceDegRange.Contains(angle_tolerance_deg)) {
+    math::ThrowOutOfRange(kConfig, "angle_tolerance_deg", angle_tolerance_deg,
+                          math::kAngleToleranceDegRange.ToString() + " deg");
   }
-  if (!(joint_tolerance_deg >= 0.0 && joint_tolerance_deg <= 360.0)) {
-    math::ThrowOutOfRange(kConfig, "joint_tolerance_deg", joint_tolerance_deg, "[0, 360] deg");
+  if (!math::kJointToleranceDegRange.Contains(joint_tolerance_deg)) {
+    math::ThrowOutOfRange(kConfig, "joint_tolerance_deg", joint_tolerance_deg,
+                          math::kJointToleranceDegRange.ToString() + " deg");
   }
 }
 

@@ -225,8 +225,9 @@ void DecompositionConfig::Validate() const {
   if (!(split_threshold > 0.0 && split_threshold < 1.0)) math::ThrowOutOfRange(kConfig, "split_threshold", split_threshold, "(0, 1)");
   if (min_part_points < 11) math::ThrowOutOfRange(kConfig, "min_part_points", static_cast<double>(min_part_points), ">= 11");
   if (max_fit_points < 11) math::ThrowOutOfRange(kConfig, "max_fit_points", static_cast<double>(max_fit_points), ">= 11");
-  if (!(sample_points >= 100 && sample_points <= 1'000'000)) {
-    math::ThrowOutOfRange(kConfig, "sample_points", static_cast<double>(sample_points), "[100, 1000000]");
+  if (!math::kSamplePointsRange.Contains(static_cast<double>(sample_points))) {
+    math::ThrowOutOfRange(kConfig, "sample_points", static_cast<double>(sample_points),
+                          math::kSamplePointsRange.ToString());
   }
   if (max_node_fit_points < 11) math::ThrowOutOfRange(kConfig, "max_node_fit_points", static_cast<double>(max_node_fit_points), ">= 11");
   fit.Validate();
