@@ -47,6 +47,13 @@ const std::map<std::string, math::Range>& Constants() {
       {"kTopRange", math::kTopRange},
       {"kFrictionMuRange", math::kFrictionMuRange},
       {"kFrictionConeEdgesRange", math::kFrictionConeEdgesRange},
+      {"kSpacingRange", math::kSpacingRange},
+      {"kStandoffRange", math::kStandoffRange},
+      {"kSamplePointsRange", math::kSamplePointsRange},
+      {"kLimitRange", math::kLimitRange},
+      {"kPositionToleranceRange", math::kPositionToleranceRange},
+      {"kAngleToleranceDegRange", math::kAngleToleranceDegRange},
+      {"kJointToleranceDegRange", math::kJointToleranceDegRange},
   };
   return constants;
 }
@@ -58,8 +65,15 @@ const std::map<std::string, std::string>& PlanParamsRanges() {
       {"single_level", "[1, leaves]"},
       {"quality_threshold", math::kQualityThresholdRange.ToString()},
       {"top_k", math::kTopRange.ToString()},
+      {"spacing", math::kSpacingRange.ToString()},
+      {"standoff", math::kStandoffRange.ToString()},
       {"friction_mu", math::kFrictionMuRange.ToString()},
-      {"friction_cone_edges", math::kFrictionConeEdgesRange.ToString()},
+      {"sample_points", math::kSamplePointsRange.ToString()},
+      {"max_simulations", math::kLimitRange.ToString()},
+      {"max_candidates", math::kLimitRange.ToString()},
+      {"position_tolerance", math::kPositionToleranceRange.ToString()},
+      {"angle_tolerance_deg", math::kAngleToleranceDegRange.ToString()},
+      {"joint_tolerance_deg", math::kJointToleranceDegRange.ToString()},
   };
   return ranges;
 }
@@ -80,7 +94,7 @@ TEST(RangesTest, ToStringWritesTheInterval) {
 // Each field of PlanParams: the comment block right above its declaration states
 // "Range <interval>", and that interval is the constant's.
 TEST(RangesTest, TheIdlStatesTheLibrariesRanges) {
-  const std::string idl = ReadText(kSource / "idl/dtgrasp.idl");
+  const std::string idl = ReadText(kSource / "idl/job.idl");
   const std::size_t begin = idl.find("struct PlanParams {");
   ASSERT_NE(begin, std::string::npos);
   const std::size_t end = idl.find("};", begin);
@@ -105,13 +119,13 @@ TEST(RangesTest, TheIdlStatesTheLibrariesRanges) {
     }
   }
   for (const auto& [field, expected] : PlanParamsRanges()) {
-    ASSERT_TRUE(stated.count(field)) << "PlanParams." << field << " states no \"Range [..]\" in idl/dtgrasp.idl";
-    EXPECT_EQ(stated[field], expected) << "PlanParams." << field << " in idl/dtgrasp.idl";
+    ASSERT_TRUE(stated.count(field)) << "PlanParams." << field << " states no \"Range [..]\" in idl/job.idl";
+    EXPECT_EQ(stated[field], expected) << "PlanParams." << field << " in idl/job.idl";
   }
   EXPECT_EQ(stated.size(), PlanParamsRanges().size()) << "a PlanParams range the test does not know";
 
   // The example failure messages quote the same ranges.
-  const std::regex message(std::string(R"(params\.(\w+) = [^,"]+, must be in )") + kInterval);
+  const std::regex message(std::string(R"(params\.(\w+) = [^,"]+ is out of range )") + kInterval);
   int examples = 0;
   for (auto it = std::sregex_iterator(idl.begin(), idl.end(), message); it != std::sregex_iterator(); ++it) {
     ++examples;
@@ -146,7 +160,15 @@ TEST(RangesTest, TheIdlDefaultsAreTheLibrariesDefaults) {
   EXPECT_EQ(dtgrasp_msg_DEFAULT_QUALITY_THRESHOLD, planner::PlannerConfig{}.threshold);
   EXPECT_EQ(dtgrasp_msg_DEFAULT_TOP_K, static_cast<unsigned>(planner::PlannerConfig{}.top));
   EXPECT_EQ(dtgrasp_msg_DEFAULT_FRICTION_MU, planner::PlannerConfig{}.simulation.mu);
-  EXPECT_EQ(dtgrasp_msg_DEFAULT_FRICTION_CONE_EDGES, quality::QualityRequest{}.cone_edges);
+  const planner::PlannerConfig config;
+  EXPECT_EQ(dtgrasp_msg_DEFAULT_SPACING, config.candidates.spacing);
+  EXPECT_EQ(dtgrasp_msg_DEFAULT_STANDOFF, config.candidates.standoff);
+  EXPECT_EQ(dtgrasp_msg_DEFAULT_SAMPLE_POINTS, config.decomposition.sample_points);
+  EXPECT_EQ(dtgrasp_msg_DEFAULT_SEED, config.decomposition.seed);
+  EXPECT_EQ(dtgrasp_msg_DEFAULT_MAX_CANDIDATES, config.max_candidates);
+  EXPECT_EQ(dtgrasp_msg_DEFAULT_POSITION_TOLERANCE, config.distinct.position_tolerance);
+  EXPECT_EQ(dtgrasp_msg_DEFAULT_ANGLE_TOLERANCE_DEG, config.distinct.angle_tolerance_deg);
+  EXPECT_EQ(dtgrasp_msg_DEFAULT_JOINT_TOLERANCE_DEG, config.distinct.joint_tolerance_deg);
 }
 
 TEST(RangesTest, DecompositionValidatesTheLeavesRange) {
@@ -214,6 +236,43 @@ TEST(RangesTest, QualityValidatesTheConeEdges) {
                                 "cone_edges must be in " + math::kFrictionConeEdgesRange.ToString() + ", got 1001");
   request.cone_edges = static_cast<int>(math::kFrictionConeEdgesRange.min) - 1;
   EXPECT_THROW(quality::EvaluateQuality(contacts, request), std::invalid_argument);
+}
+
+TEST(RangesTest, PlannerValidatesTheCandidateDistinctAndSamplingRanges) {
+  planner::PlannerConfig c;
+  c.candidates.standoff = math::kStandoffRange.max;
+  c.distinct.position_tolerance = math::kPositionToleranceRange.max;
+  c.distinct.angle_tolerance_deg = math::kAngleToleranceDegRange.max;
+  c.distinct.joint_tolerance_deg = math::kJointToleranceDegRange.max;
+  c.decomposition.sample_points = static_cast<std::size_t>(math::kSamplePointsRange.max);
+  EXPECT_NO_THROW(c.Validate());
+  c.decomposition.sample_points = static_cast<std::size_t>(math::kSamplePointsRange.min);
+  EXPECT_NO_THROW(c.Validate());
+
+  planner::PlannerConfig bad = c;
+  bad.candidates.spacing = 0.0;
+  DTGRASP_EXPECT_THROWS_MESSAGE(bad.Validate(), std::invalid_argument,
+                                "CandidateConfig.spacing = 0 is out of range " + math::kSpacingRange.ToString() + " m");
+  bad = c;
+  bad.candidates.standoff = 1.5;
+  DTGRASP_EXPECT_THROWS_MESSAGE(bad.Validate(), std::invalid_argument,
+                                "CandidateConfig.standoff = 1.5 is out of range " + math::kStandoffRange.ToString());
+  bad = c;
+  bad.distinct.position_tolerance = 2;
+  DTGRASP_EXPECT_THROWS_MESSAGE(bad.Validate(), std::invalid_argument,
+                                "position_tolerance = 2 is out of range " + math::kPositionToleranceRange.ToString());
+  bad = c;
+  bad.distinct.angle_tolerance_deg = 181;
+  DTGRASP_EXPECT_THROWS_MESSAGE(bad.Validate(), std::invalid_argument,
+                                "angle_tolerance_deg = 181 is out of range " + math::kAngleToleranceDegRange.ToString());
+  bad = c;
+  bad.distinct.joint_tolerance_deg = -1;
+  DTGRASP_EXPECT_THROWS_MESSAGE(bad.Validate(), std::invalid_argument,
+                                "joint_tolerance_deg = -1 is out of range " + math::kJointToleranceDegRange.ToString());
+  bad = c;
+  bad.decomposition.sample_points = 99;
+  DTGRASP_EXPECT_THROWS_MESSAGE(bad.Validate(), std::invalid_argument,
+                                "DecompositionConfig.sample_points = 99 is out of range [100, 1000000]");
 }
 
 }  // namespace

@@ -141,7 +141,6 @@ Job MakeJob(std::string job_id, MeshData mesh) {
   job.params.quality_threshold = dtgrasp_msg_DEFAULT_QUALITY_THRESHOLD;
   job.params.top_k = dtgrasp_msg_DEFAULT_TOP_K;
   job.params.friction_mu = dtgrasp_msg_DEFAULT_FRICTION_MU;
-  job.params.friction_cone_edges = dtgrasp_msg_DEFAULT_FRICTION_CONE_EDGES;
   job.params.seed = 0x0123456789abcdefULL;
   job.stamp_us = 1'700'000'000'123'456;
   return job;
@@ -175,7 +174,6 @@ void ExpectEqual(const Job& job, const dtgrasp_msg_JobRequest& r) {
   EXPECT_EQ(r.params.quality_threshold, job.params.quality_threshold);
   EXPECT_EQ(r.params.top_k, job.params.top_k);
   EXPECT_EQ(r.params.friction_mu, job.params.friction_mu);
-  EXPECT_EQ(r.params.friction_cone_edges, job.params.friction_cone_edges);
   EXPECT_EQ(r.params.seed, job.params.seed);
   EXPECT_EQ(r.stamp_us, job.stamp_us);
 }
@@ -301,7 +299,7 @@ TEST_F(DdsRoundTripTest, JobStatusReachesALateJoiningReader) {
   const dtgrasp_msg_JobStatus a_latest = MakeStatus(a, dtgrasp_msg_JOB_SIMULATING, "level 2 of 6");
   writer.Write(a_latest);
   const dtgrasp_msg_JobStatus b_latest =
-      MakeStatus(b, dtgrasp_msg_JOB_FAILED, "params.leaves = 0, must be in [1, 64]");
+      MakeStatus(b, dtgrasp_msg_JOB_FAILED, "JobRequest.params.leaves = 0 is out of range [1, 64]");
   writer.Write(b_latest);
 
   Reader<dtgrasp_msg_JobStatus> reader(*participant_, topic, qos::Status());
