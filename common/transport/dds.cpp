@@ -1,5 +1,7 @@
 #include "transport/dds.h"
 
+#include "dtgrasp.h"
+
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
@@ -18,7 +20,24 @@ Participant::Participant(dds_domainid_t domain)
                                                                 : std::to_string(domain)) +
                                   ")")) {}
 
+std::string WorkerPartition(std::string_view worker_id) {
+  return dtgrasp_msg_WORKER_PARTITION_PREFIX + std::string(worker_id);
+}
+
 namespace internal {
+
+Entity PartitionScope(const Participant& participant, std::string_view partition, MatchKind kind) {
+  if (partition.empty()) return Entity();
+  Qos qos;
+  const std::string name(partition);
+  dds_qset_partition1(qos.get(), name.c_str());
+  if (kind == MatchKind::kPublication) {
+    return Entity(Check(dds_create_publisher(participant.handle(), qos.get(), nullptr),
+                        "dds_create_publisher(partition " + name + ")"));
+  }
+  return Entity(Check(dds_create_subscriber(participant.handle(), qos.get(), nullptr),
+                      "dds_create_subscriber(partition " + name + ")"));
+}
 
 dds_return_t Check(dds_return_t rc, std::string_view call) {
   if (rc < 0) throw DdsError(call, rc);

@@ -1,7 +1,7 @@
 #pragma once
 // Small RAII wrappers over Cyclone DDS's C API (Debian 12 packages no C++ binding): a
 // participant, typed topics, and writers and readers of the idlc-generated C types
-// (idl/dtgrasp.idl, "dtgrasp.h"). Matching and data are awaited on waitsets with a
+// (idl/*.idl, "dtgrasp.h"). Matching and data are awaited on waitsets with a
 // timeout, never by polling.
 //
 // Lifetimes: a Topic, Writer or Reader must not outlive its Participant (Cyclone deletes
@@ -109,6 +109,25 @@ class Participant {
   Entity entity_;
 };
 
+/// The partition of worker `worker_id`'s WorkAssignments: "worker-<id>"
+/// (dtgrasp_msg_WORKER_PARTITION_PREFIX, idl/work.idl).
+std::string WorkerPartition(std::string_view worker_id);
+
+namespace internal {
+
+/// For a non-empty `partition`: a publisher (kPublication) or subscriber (kSubscription)
+/// of `participant` in that one partition (PARTITION QoS, dds_qset_partition1); for an
+/// empty one, an empty Entity (the writer or reader then belongs to the participant and
+/// the default partition ""). Throws DdsError.
+Entity PartitionScope(const Participant& participant, std::string_view partition, MatchKind kind);
+
+/// The parent of a writer or reader: its scope when it has one, else the participant.
+inline dds_entity_t Parent(const Participant& participant, const Entity& scope) {
+  return scope.handle() > 0 ? scope.handle() : participant.handle();
+}
+
+}  // namespace internal
+
 /// A topic of the idlc-generated C type T.
 template <typename T>
 class Topic {
@@ -138,15 +157,19 @@ class Topic {
   Entity entity_;
 };
 
-/// A writer of T with an explicit QoS profile (transport/qos.h).
+/// A writer of T with an explicit QoS profile (transport/qos.h), in the default partition
+/// or, given a `partition` (e.g. WorkerPartition(id)), in that one only: it then reaches
+/// only readers in the same partition.
 template <typename T>
 class Writer {
  public:
   /// Throws DdsError.
-  Writer(const Participant& participant, const Topic<T>& topic, const Qos& qos)
-      : entity_(internal::Check(
-            dds_create_writer(participant.handle(), topic.handle(), qos.get(), nullptr),
-            "dds_create_writer")) {}
+  Writer(const Participant& participant, const Topic<T>& topic, const Qos& qos,
+         std::string_view partition = {})
+      : publisher_(internal::PartitionScope(participant, partition, internal::MatchKind::kPublication)),
+        entity_(internal::Check(dds_create_writer(internal::Parent(participant, publisher_),
+                                                  topic.handle(), qos.get(), nullptr),
+                                "dds_create_writer")) {}
 
   /// Publishes `sample`; Cyclone serialises (copies) it before returning, so sequences
   /// may borrow caller memory (transport/sequence.h).
@@ -170,7 +193,8 @@ class Writer {
   dds_entity_t handle() const { return entity_.handle(); }
 
  private:
-  Entity entity_;
+  Entity publisher_;  // empty in the default partition
+  Entity entity_;     // declared after publisher_: deleted before it
 };
 
 template <typename T>
@@ -257,16 +281,19 @@ class Sample {
   T value_{};
 };
 
-/// A reader of T with an explicit QoS profile (transport/qos.h).
+/// A reader of T with an explicit QoS profile (transport/qos.h), in the default partition
+/// or, given a `partition`, in that one only: it then receives only from writers in it.
 template <typename T>
 class Reader {
  public:
   /// Throws DdsError.
-  Reader(const Participant& participant, const Topic<T>& topic, const Qos& qos)
+  Reader(const Participant& participant, const Topic<T>& topic, const Qos& qos,
+         std::string_view partition = {})
       : descriptor_(&topic.descriptor()),
-        entity_(internal::Check(
-            dds_create_reader(participant.handle(), topic.handle(), qos.get(), nullptr),
-            "dds_create_reader")),
+        subscriber_(internal::PartitionScope(participant, partition, internal::MatchKind::kSubscription)),
+        entity_(internal::Check(dds_create_reader(internal::Parent(participant, subscriber_),
+                                                  topic.handle(), qos.get(), nullptr),
+                                "dds_create_reader")),
         waitset_(internal::Check(dds_create_waitset(participant.handle()), "dds_create_waitset")) {
     // Deleted with the reader (its parent); triggers while unread samples are present.
     const dds_entity_t condition = internal::Check(
@@ -336,8 +363,9 @@ class Reader {
 
  private:
   const dds_topic_descriptor_t* descriptor_;
-  Entity entity_;   // the reader (and its read condition)
-  Entity waitset_;  // declared after entity_: deleted before it
+  Entity subscriber_;  // empty in the default partition
+  Entity entity_;      // the reader (and its read condition); deleted before subscriber_
+  Entity waitset_;     // declared after entity_: deleted before it
 };
 
 }  // namespace dtgrasp::transport

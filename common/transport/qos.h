@@ -35,29 +35,80 @@ namespace qos {
 /// - HISTORY KEEP_LAST `depth` per instance, depth >= 1
 Qos Reliable(std::int32_t depth = 1);
 
-/// JobRequest, on both the submitter's writer and the decomposer's reader:
+/// Jobs at most in the per-job state topics' histories (max_instances), and the JobRequests
+/// (which carry meshes of up to tens of MB) a reader or writer holds at most.
+inline constexpr std::int32_t kMaxJobs = 1000;
+inline constexpr std::int32_t kMaxQueuedRequests = 256;
+/// Workers at most in WorkerStatus's history.
+inline constexpr std::int32_t kMaxWorkers = 256;
+
+/// JobRequest, on both the submitter's writer and the services' readers:
 /// - RELIABILITY RELIABLE, max_blocking_time 10 s: a request carries a mesh of up to
 ///   tens of MB, fragmented; large samples must be reliable (a best-effort reader drops
 ///   the whole sample when one fragment is lost), and the bound keeps a frozen reader
 ///   from blocking the submitter forever.
-/// - DURABILITY TRANSIENT_LOCAL: a decomposer started after the submitter still gets
-///   the job, for as long as the submitter's writer exists (nothing outlives it).
+/// - DURABILITY TRANSIENT_LOCAL: a service started after the submitter still gets the
+///   job, for as long as the submitter's writer exists (nothing outlives it).
 /// - HISTORY KEEP_LAST 1 per instance: one instance per job_id; a job re-sent with the
 ///   same id replaces the previous one.
+/// - RESOURCE_LIMITS max_instances = max_samples = kMaxQueuedRequests, 1 sample per
+///   instance: a flood of requests is refused (the reader rejects, the writer's write
+///   fails) instead of exhausting memory; a submitter unregisters finished jobs.
 /// - WRITER_DATA_LIFECYCLE autodispose_unregistered_instances = false: a submitter
 ///   that exits does not dispose (cancel) its jobs; readers see NOT_ALIVE_NO_WRITERS.
 Qos Jobs();
 
-/// JobStatus (and later per-job state topics), on the services' writers and the
-/// monitors' readers:
+/// The per-job state topics (DecompositionTree, PlanRounds, GraspSet, JobControl; JobStatus
+/// through Status()), on writers and readers alike:
 /// - RELIABILITY RELIABLE, max_blocking_time 1 s
-/// - DURABILITY TRANSIENT_LOCAL: a monitor joining late gets every job's latest state
-///   at once
+/// - DURABILITY TRANSIENT_LOCAL: a reader joining late gets every job's latest state at
+///   once
 /// - HISTORY KEEP_LAST 1 per instance (job_id): only the latest state matters
+/// - RESOURCE_LIMITS max_instances = max_samples = `max_instances` (>= 1), 1 sample per
+///   instance: bounded memory whatever is published
 /// - WRITER_DATA_LIFECYCLE autodispose_unregistered_instances = false: a service that
 ///   stops leaves the jobs' last states alive-but-writerless (NOT_ALIVE_NO_WRITERS),
 ///   not disposed
+Qos State(std::int32_t max_instances = kMaxJobs);
+
+/// JobStatus, on the services' writers and the monitors' readers: State(), the same
+/// policies (a separate name because every service writes it, and readers apply the
+/// highest-(state, stamp) rule of idl/job.idl).
 Qos Status();
+
+/// WorkAssignment (keyless), on the dispatcher's writer and each worker's reader, in the
+/// worker's partition:
+/// - RELIABILITY RELIABLE, max_blocking_time 1 s: a batch is never lost silently; a
+///   worker that holds its queue full blocks the dispatcher's write at most 1 s
+///   (DDS_RETCODE_TIMEOUT), and the dispatcher sends the batch elsewhere
+/// - DURABILITY VOLATILE: a batch is for a worker that is there now; a restarted worker
+///   gets new batches, the lost ones are re-sent after their deadline
+/// - HISTORY KEEP_ALL: every batch is delivered, none replaces another
+/// - RESOURCE_LIMITS max_samples = 64 (max_instances 1, the one keyless instance): the
+///   batches queued at a reader or unacknowledged at a writer; the bound is the
+///   back-pressure (a worker holds at most its slots, a few batches)
+Qos Work();
+
+/// SimResults (keyless), on the workers' writers and the candidates service's and
+/// ranker's readers: the policies of Work(), with max_samples = 256 (results of many
+/// workers queue at one reader).
+Qos Results();
+
+/// WorkerStatus, on each worker's writer and the dispatcher's and CLI's readers:
+/// - RELIABILITY RELIABLE, max_blocking_time 1 s
+/// - DURABILITY TRANSIENT_LOCAL, HISTORY KEEP_LAST 1 per instance (worker_id): a reader
+///   joining late sees every live worker at once
+/// - RESOURCE_LIMITS max_instances = max_samples = kMaxWorkers, 1 sample per instance
+/// - LIVELINESS AUTOMATIC, lease 1 s: a worker process that dies (or loses the network)
+///   turns NOT_ALIVE_NO_WRITERS at its readers about 1 s later, so its batches can be
+///   re-sent
+/// - DEADLINE 3 s: a worker publishes at least once a second; one whose main loop hangs
+///   (its participant still asserting liveliness) makes its readers' REQUESTED_DEADLINE
+///   _MISSED fire
+/// - WRITER_DATA_LIFECYCLE autodispose_unregistered_instances = false: needed for the
+///   NOT_ALIVE_NO_WRITERS above (docs/dds.md §4); a worker stopping cleanly disposes its
+///   instance itself
+Qos Heartbeat();
 
 }  // namespace qos
 }  // namespace dtgrasp::transport
