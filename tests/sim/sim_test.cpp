@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "fixture/eval_result.h"
 #include "fixture/fixture.h"
 #include "geometry/mass_properties.h"
 #include "geometry/topology.h"
@@ -92,33 +93,7 @@ double AnalyticPenetration(const hand::HandModel& hand, const Eigen::Isometry3d&
 // by less than 0.02 mm) may reach the threshold.
 double PenetrationTolerance(const hand::HandModel& hand) { return hand.settings().contact_threshold; }
 
-bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-bool SameBits(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0;
-}
-
-void ExpectBitwiseEqual(const EvalResult& a, const EvalResult& b) {
-  EXPECT_EQ(a.status, b.status);
-  EXPECT_EQ(std::memcmp(a.X_OH.matrix().data(), b.X_OH.matrix().data(), 16 * sizeof(double)), 0);
-  EXPECT_TRUE(SameBits(a.approach_distance, b.approach_distance));
-  ASSERT_EQ(a.joint_values.size(), b.joint_values.size());
-  for (std::size_t i = 0; i < a.joint_values.size(); ++i) EXPECT_TRUE(SameBits(a.joint_values[i], b.joint_values[i]));
-  ASSERT_EQ(a.contacts.size(), b.contacts.size());
-  for (std::size_t i = 0; i < a.contacts.size(); ++i) {
-    EXPECT_TRUE(SameBits(a.contacts[i].p_OC, b.contacts[i].p_OC)) << i;
-    EXPECT_TRUE(SameBits(a.contacts[i].nhat_OC, b.contacts[i].nhat_OC)) << i;
-    EXPECT_EQ(a.contacts[i].link, b.contacts[i].link);
-    EXPECT_EQ(a.contacts[i].triangle, b.contacts[i].triangle);
-    EXPECT_EQ(a.contacts[i].merged, b.contacts[i].merged);
-  }
-  EXPECT_TRUE(SameBits(a.epsilon, b.epsilon));
-  EXPECT_EQ(a.force_closure, b.force_closure);
-  EXPECT_EQ(a.steps.approach, b.steps.approach);
-  EXPECT_EQ(a.steps.approach_bisection, b.steps.approach_bisection);
-  EXPECT_EQ(a.steps.close, b.steps.close);
-  EXPECT_EQ(a.steps.close_bisection, b.steps.close_bisection);
-  EXPECT_EQ(a.steps.collision_queries, b.steps.collision_queries);
-}
+using testing::ExpectBitwiseEqual;
 
 // One procedural object, a start pose, what must hold.
 struct Case {

@@ -1,0 +1,109 @@
+#pragma once
+// The work family (idl/work.idl): candidates, WorkAssignment, WorkerStatus, PlanRounds.
+// Conventions: messages/messages.h.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dtgrasp.h"
+#include "messages/messages.h"
+#include "planner/planner.h"
+
+namespace dtgrasp::messages {
+
+/// One candidate, nested in WorkAssignment, SimResults and GraspSet.
+void Encode(const planner::Candidate& candidate, dtgrasp_msg_Candidate* out);
+/// Throws BadSample naming `where` (e.g. "WorkAssignment.candidates[3]"): a non-finite
+/// value, a rotation that is not one, an orientation above 2.
+planner::Candidate Decode(const dtgrasp_msg_Candidate& sample, const std::string& where);
+
+struct WorkAssignment {
+  std::string worker_id;
+  std::string job_id;
+  int round = 1;
+  int level = 1;
+  std::uint64_t batch_id = 0;
+  std::uint32_t epoch = 0;
+  std::uint32_t deadline_ms = 0;
+  std::vector<planner::Candidate> candidates;
+};
+
+class WorkAssignmentOut {
+ public:
+  /// Throws std::length_error for a string over its bound or over MAX_BATCH_CANDIDATES.
+  explicit WorkAssignmentOut(const WorkAssignment& work);
+  WorkAssignmentOut(const WorkAssignmentOut&) = delete;
+  WorkAssignmentOut& operator=(const WorkAssignmentOut&) = delete;
+  const dtgrasp_msg_WorkAssignment& sample() const { return sample_; }
+
+ private:
+  std::vector<dtgrasp_msg_Candidate> candidates_;
+  dtgrasp_msg_WorkAssignment sample_{};
+};
+
+/// Throws BadSample (empty ids, no candidate, round 0, a bad candidate).
+WorkAssignment DecodeWorkAssignment(const dtgrasp_msg_WorkAssignment& sample);
+
+enum class WorkerState { kStarting, kIdle, kBusy, kStopping };
+
+struct WorkerStatus {
+  std::string worker_id;
+  std::string host;
+  std::int32_t pid = 0;
+  int slots = 1;
+  int busy = 0;
+  int threads = 1;
+  WorkerState state = WorkerState::kStarting;
+  std::string job_id;  ///< empty when idle
+  std::uint64_t batches_done = 0;
+  std::uint64_t candidates_done = 0;
+  double rate = 0.0;  ///< evaluations per second over the last ~10 s
+  std::int64_t started_us = 0;
+  std::int64_t stamp_us = 0;
+};
+
+/// Throws std::length_error for a string over its bound.
+dtgrasp_msg_WorkerStatus Encode(const WorkerStatus& status);
+/// Throws BadSample (empty worker_id, state out of range, slots 0, busy > slots).
+WorkerStatus DecodeWorkerStatus(const dtgrasp_msg_WorkerStatus& sample);
+
+/// The round in progress of a PlanRounds.
+struct RoundProgress {
+  int round = 0;  ///< 0: none
+  int level = 0;
+  std::size_t generated = 0;
+  std::size_t dispatched = 0;
+  std::size_t done = 0;
+};
+
+struct PlanRounds {
+  std::string job_id;
+  std::vector<planner::LevelStats> rounds;  ///< completed, in planning order
+  int planned_rounds = 0;
+  bool complete = false;
+  bool greedy_stopped = false;
+  bool budget_reached = false;
+  RoundProgress current;
+  std::int64_t stamp_us = 0;
+};
+
+class PlanRoundsOut {
+ public:
+  /// Throws std::length_error for a string or sequence over its bound.
+  explicit PlanRoundsOut(const PlanRounds& rounds);
+  PlanRoundsOut(const PlanRoundsOut&) = delete;
+  PlanRoundsOut& operator=(const PlanRoundsOut&) = delete;
+  const dtgrasp_msg_PlanRounds& sample() const { return sample_; }
+
+ private:
+  std::vector<dtgrasp_msg_RoundStats> rounds_;
+  std::vector<std::vector<std::uint16_t>> nodes_;
+  dtgrasp_msg_PlanRounds sample_{};
+};
+
+/// Throws BadSample (empty job_id, non-finite numbers).
+PlanRounds DecodePlanRounds(const dtgrasp_msg_PlanRounds& sample);
+
+}  // namespace dtgrasp::messages

@@ -1,0 +1,452 @@
+// Round trips of every message through its C sample (no DDS): encode, decode, compare bit
+// for bit; and decodes of bad samples, whose messages name the field.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fixture/eval_result.h"
+#include "fixture/fixture.h"
+#include "hand/hand_model.h"
+#include "messages/job.h"
+#include "messages/results.h"
+#include "messages/tree.h"
+#include "messages/work.h"
+#include "objects/procedural.h"
+#include "planner/planner.h"
+#include "superquadric/small_config.h"
+#include "transport/sequence.h"
+
+namespace dtgrasp::messages {
+namespace {
+
+const double kNan = std::numeric_limits<double>::quiet_NaN();
+
+void ExpectSame(const planner::Candidate& a, const planner::Candidate& b) {
+  EXPECT_EQ(a.id, b.id);
+  EXPECT_EQ(a.level, b.level);
+  EXPECT_TRUE(a.p_OA == b.p_OA && a.nhat_OA == b.nhat_OA && a.approach_O == b.approach_O && a.thumb_O == b.thumb_O);
+  EXPECT_TRUE(a.X_OH.matrix() == b.X_OH.matrix());
+  EXPECT_EQ(a.spread, b.spread);
+}
+
+void ExpectSame(const sim::EvalResult& a, const sim::EvalResult& b) { testing::ExpectBitwiseEqual(a, b); }
+
+// Every field PlanParams carries.
+void ExpectSameCarried(const planner::PlannerConfig& a, const planner::PlannerConfig& b) {
+  EXPECT_EQ(a.decomposition.leaves, b.decomposition.leaves);
+  EXPECT_EQ(a.decomposition.sample_points, b.decomposition.sample_points);
+  EXPECT_EQ(a.decomposition.seed, b.decomposition.seed);
+  EXPECT_EQ(a.mode, b.mode);
+  EXPECT_EQ(a.level, b.level);
+  EXPECT_EQ(a.threshold, b.threshold);
+  EXPECT_EQ(a.top, b.top);
+  EXPECT_EQ(a.candidates.spacing, b.candidates.spacing);
+  EXPECT_EQ(a.candidates.standoff, b.candidates.standoff);
+  EXPECT_EQ(a.candidates.spread, b.candidates.spread);
+  EXPECT_EQ(a.simulation.mu, b.simulation.mu);
+  EXPECT_EQ(a.max_simulations, b.max_simulations);
+  EXPECT_EQ(a.max_candidates, b.max_candidates);
+  EXPECT_EQ(a.distinct.position_tolerance, b.distinct.position_tolerance);
+  EXPECT_EQ(a.distinct.angle_tolerance_deg, b.distinct.angle_tolerance_deg);
+  EXPECT_EQ(a.distinct.joint_tolerance_deg, b.distinct.joint_tolerance_deg);
+  EXPECT_EQ(a.compute_volume, b.compute_volume);
+  EXPECT_EQ(a.threads, 0);
+}
+
+planner::PlannerConfig UnusualConfig() {
+  planner::PlannerConfig c;
+  c.decomposition.leaves = 5;
+  c.decomposition.sample_points = 1234;
+  c.decomposition.seed = 0xfedcba9876543210ULL;
+  c.mode = planner::Mode::kLevel;
+  c.level = 3;
+  c.threshold = 0.1 + 1e-17 * 3;  // not a round number
+  c.top = 7;
+  c.candidates.spacing = 0.0254 / 3;
+  c.candidates.standoff = 0.07;
+  c.candidates.spread = 0.9;
+  c.simulation.mu = 0.7;
+  c.max_simulations = 55;
+  c.max_candidates = 0;
+  c.distinct.position_tolerance = 0.02;
+  c.distinct.angle_tolerance_deg = 12.5;
+  c.distinct.joint_tolerance_deg = 7.0;
+  c.compute_volume = false;
+  return c;
+}
+
+TEST(PlanParamsTest, DefaultsAreThePlannersDefaults) {
+  ExpectSameCarried(ToPlannerConfig(DefaultPlanParams()), planner::PlannerConfig{});
+  EXPECT_EQ(DefaultPlanParams().leaves, dtgrasp_msg_DEFAULT_LEAVES);
+  EXPECT_EQ(DefaultPlanParams().max_candidates, dtgrasp_msg_DEFAULT_MAX_CANDIDATES);
+  EXPECT_FALSE(DefaultPlanParams().has_spread);
+}
+
+TEST(PlanParamsTest, EveryCarriedFieldRoundTrips) {
+  const planner::PlannerConfig c = UnusualConfig();
+  ExpectSameCarried(ToPlannerConfig(ToPlanParams(c)), c);
+}
+
+TEST(PlanParamsTest, OutOfRangeFieldsAreNamed) {
+  dtgrasp_msg_PlanParams p = DefaultPlanParams();
+  p.leaves = 0;
+  DTGRASP_EXPECT_THROWS_MESSAGE(ToPlannerConfig(p, "JobRequest.params"), BadSample,
+                                "JobRequest.params.leaves = 0 is out of range [1, 64]");
+  p = DefaultPlanParams();
+  p.mode = dtgrasp_msg_PLAN_SINGLE_LEVEL;
+  p.single_level = 7;
+  DTGRASP_EXPECT_THROWS_MESSAGE(ToPlannerConfig(p), BadSample, "PlanParams.single_level = 7 is out of range [1, leaves = 6]");
+  p = DefaultPlanParams();
+  p.mode = static_cast<dtgrasp_msg_PlanMode>(9);
+  DTGRASP_EXPECT_THROWS_MESSAGE(ToPlannerConfig(p), BadSample, "PlanParams.mode = 9 is not one of the 3 enumerators");
+  p = DefaultPlanParams();
+  p.quality_threshold = kNan;
+  DTGRASP_EXPECT_THROWS_MESSAGE(ToPlannerConfig(p), BadSample, "PlanParams.quality_threshold = nan is out of range [0, inf)");
+  p = DefaultPlanParams();
+  p.spacing = 0;
+  DTGRASP_EXPECT_THROWS_MESSAGE(ToPlannerConfig(p), BadSample, "PlanParams.spacing = 0 is out of range (0, inf)");
+  p = DefaultPlanParams();
+  p.has_spread = true;
+  p.spread = std::numeric_limits<double>::infinity();
+  DTGRASP_EXPECT_THROWS_MESSAGE(ToPlannerConfig(p), BadSample, "PlanParams.spread = inf is not finite");
+  p = DefaultPlanParams();
+  p.sample_points = 99;
+  DTGRASP_EXPECT_THROWS_MESSAGE(ToPlannerConfig(p), BadSample, "PlanParams.sample_points = 99 is out of range [100, 1000000]");
+  p = DefaultPlanParams();
+  p.angle_tolerance_deg = 200;
+  DTGRASP_EXPECT_THROWS_MESSAGE(ToPlannerConfig(p), BadSample, "PlanParams.angle_tolerance_deg = 200 is out of range [0, 180]");
+}
+
+Job BoxJob() {
+  Job job;
+  job.job_id = "job-1";
+  job.source = "procedural/box";
+  job.hand = "barrett";
+  job.mesh = objects::MakeObject("box");
+  job.config = UnusualConfig();
+  job.stamp_us = 1'700'000'000'000'001;
+  return job;
+}
+
+TEST(JobRequestTest, RoundTripsBitForBit) {
+  const Job job = BoxJob();
+  const JobRequestOut out(job);
+  const Job back = DecodeJobRequest(out.sample());
+  EXPECT_EQ(back.job_id, job.job_id);
+  EXPECT_EQ(back.source, job.source);
+  EXPECT_EQ(back.hand, job.hand);
+  EXPECT_EQ(back.mesh.vertices, job.mesh.vertices);
+  EXPECT_EQ(back.mesh.triangles, job.mesh.triangles);
+  ExpectSameCarried(back.config, job.config);
+  EXPECT_EQ(back.stamp_us, job.stamp_us);
+}
+
+// A mutable copy of a request sample's mesh, to break.
+struct BrokenRequest {
+  explicit BrokenRequest(const Job& job) : out(job), sample(out.sample()) {
+    vertices = transport::ToVector(sample.mesh.vertices);
+    triangles = transport::ToVector(sample.mesh.triangles);
+  }
+  const dtgrasp_msg_JobRequest& Get() {
+    sample.mesh.vertices = transport::Borrow<dds_sequence_double>(vertices);
+    sample.mesh.triangles = transport::Borrow<dds_sequence_unsigned_long>(triangles);
+    return sample;
+  }
+  JobRequestOut out;
+  dtgrasp_msg_JobRequest sample;
+  std::vector<double> vertices;
+  std::vector<std::uint32_t> triangles;
+};
+
+TEST(JobRequestTest, BadSamplesAreRefusedNamingTheField) {
+  const Job job = BoxJob();
+  const std::size_t nv = job.mesh.vertices.size();
+  {
+    BrokenRequest r(job);
+    r.vertices[17] = kNan;
+    DTGRASP_EXPECT_THROWS_MESSAGE(DecodeJobRequest(r.Get()), BadSample, "JobRequest.mesh.vertices[17] = nan is not finite");
+  }
+  {
+    BrokenRequest r(job);
+    r.triangles[5] = 99999;
+    DTGRASP_EXPECT_THROWS_MESSAGE(DecodeJobRequest(r.Get()), BadSample,
+                                  "JobRequest.mesh.triangles[5] = 99999 is out of range for " + std::to_string(nv) +
+                                      " vertices");
+  }
+  {
+    BrokenRequest r(job);
+    r.vertices[4] = 2e4;
+    DTGRASP_EXPECT_THROWS_MESSAGE(DecodeJobRequest(r.Get()), BadSample, "JobRequest.mesh.vertices[4] = 20000 m is beyond 10 km");
+  }
+  {
+    BrokenRequest r(job);
+    r.triangles.clear();
+    DTGRASP_EXPECT_THROWS_MESSAGE(DecodeJobRequest(r.Get()), BadSample, "JobRequest.mesh has 0 triangles");
+  }
+  {
+    BrokenRequest r(job);
+    r.vertices.pop_back();
+    DTGRASP_EXPECT_THROWS_MESSAGE(DecodeJobRequest(r.Get()), BadSample, "JobRequest.mesh.vertices length");
+  }
+  {
+    BrokenRequest r(job);
+    MeshLimits limits;
+    limits.max_triangles = 3;
+    DTGRASP_EXPECT_THROWS_MESSAGE(DecodeJobRequest(r.Get(), limits), BadSample,
+                                  "JobRequest.mesh has " + std::to_string(job.mesh.triangles.size()) +
+                                      " triangles, more than the limit of 3");
+    limits = {};
+    limits.max_vertices = 2;
+    DTGRASP_EXPECT_THROWS_MESSAGE(DecodeJobRequest(r.Get(), limits), BadSample, "vertices, more than the limit of 2");
+  }
+  {
+    BrokenRequest r(job);
+    r.sample.hand[0] = '\0';
+    DTGRASP_EXPECT_THROWS_MESSAGE(DecodeJobRequest(r.Get()), BadSample, "JobRequest.hand = '' is empty");
+    r.sample.hand[0] = 'b';
+    r.sample.params.leaves = 0;
+    DTGRASP_EXPECT_THROWS_MESSAGE(DecodeJobRequest(r.Get()), BadSample,
+                                  "JobRequest.params.leaves = 0 is out of range [1, 64]");
+  }
+}
+
+TEST(JobStatusTest, RoundTripsAndTheHighestStateWins) {
+  JobStatus s;
+  s.job_id = "job-2";
+  s.state = JobState::kSimulating;
+  s.level = 2;
+  s.round = 2;
+  s.level_count = 6;
+  s.candidates_generated = 100;
+  s.candidates_simulated = 50;
+  s.grasps_stable = 3;
+  s.best_quality = 0.123456789;
+  s.levels = {{1, 40, 40, 1, 0.11}, {2, 60, 10, 2, 0.123456789}};
+  s.rate = 33.3;
+  s.message = "level 2 of 6";
+  s.stamp_us = 42;
+  const JobStatusOut out(s);
+  const JobStatus back = DecodeJobStatus(out.sample());
+  EXPECT_EQ(back.job_id, s.job_id);
+  EXPECT_EQ(back.state, s.state);
+  EXPECT_EQ(back.round, 2);
+  ASSERT_EQ(back.levels.size(), 2u);
+  EXPECT_EQ(back.levels[1].best_epsilon, 0.123456789);
+  EXPECT_EQ(back.levels[0].generated, 40u);
+  EXPECT_EQ(back.message, s.message);
+
+  JobStatus done = s, late = s;
+  done.state = JobState::kDone;
+  late.stamp_us = 100;  // a late SIMULATING
+  EXPECT_TRUE(Supersedes(done, late));
+  EXPECT_FALSE(Supersedes(late, done));
+  EXPECT_TRUE(Supersedes(late, s));
+
+  dtgrasp_msg_JobStatus bad = out.sample();
+  bad.state = static_cast<dtgrasp_msg_JobState>(7);
+  DTGRASP_EXPECT_THROWS_MESSAGE(DecodeJobStatus(bad), BadSample, "JobStatus.state = 7 is not one of the 7 enumerators");
+}
+
+TEST(JobControlTest, RoundTrips) {
+  const JobControl c{"job-3", JobCommand::kCancel, "cancelled by the user", 9};
+  const JobControl back = DecodeJobControl(Encode(c));
+  EXPECT_EQ(back.job_id, c.job_id);
+  EXPECT_EQ(back.command, c.command);
+  EXPECT_EQ(back.reason, c.reason);
+  EXPECT_EQ(back.stamp_us, c.stamp_us);
+  dtgrasp_msg_JobControl bad = Encode(c);
+  bad.job_id[0] = '\0';
+  DTGRASP_EXPECT_THROWS_MESSAGE(DecodeJobControl(bad), BadSample, "JobControl.job_id = '' is empty");
+}
+
+// One real plan on the box, shared by the tests below: a tree, candidates, simulated
+// results with contacts, ranked grasps.
+struct BoxPlan {
+  BoxPlan() {
+    geometry::TriangleMesh mesh = objects::MakeObject("box");
+    tree = superquadric::DecomposeMesh(mesh, testing::SmallDecompositionConfig());
+    const auto hand = std::make_shared<const hand::HandModel>(hand::HandModel::Load(hand::HandConfigPath("barrett")));
+    model = std::make_unique<sim::SimModel>(hand, std::move(mesh));
+    config.decomposition = testing::SmallDecompositionConfig();
+    config.mode = planner::Mode::kLevel;
+    config.level = 1;
+    config.threads = 1;
+    result = planner::Plan(*model, tree, config);
+  }
+  superquadric::DecompositionTree tree;
+  std::unique_ptr<sim::SimModel> model;
+  planner::PlannerConfig config;
+  planner::PlanResult result;
+};
+
+const BoxPlan& Box() {
+  static const BoxPlan plan;
+  return plan;
+}
+
+TEST(TreeTest, RoundTripsIntoATreeThatValidatesAndPlansTheSame) {
+  TreeMessage m{"job-4", "0123456789abcdef0123456789abcdef", true, Box().tree, 0.25};
+  const TreeOut out(m);
+  const TreeMessage back = DecodeTree(out.sample());
+  EXPECT_EQ(back.job_id, m.job_id);
+  EXPECT_EQ(back.mesh_hash, m.mesh_hash);
+  EXPECT_TRUE(back.from_cache);
+  EXPECT_EQ(back.decompose_seconds, 0.25);
+  const superquadric::DecompositionTree& a = m.tree;
+  const superquadric::DecompositionTree& b = back.tree;
+  EXPECT_NO_THROW(b.Validate());
+  EXPECT_EQ(a.points, b.points);
+  EXPECT_EQ(a.object_diagonal, b.object_diagonal);
+  EXPECT_EQ(a.leaves, b.leaves);
+  ASSERT_EQ(a.nodes.size(), b.nodes.size());
+  for (std::size_t i = 0; i < a.nodes.size(); ++i) {
+    EXPECT_EQ(a.nodes[i].id, b.nodes[i].id);
+    EXPECT_EQ(a.nodes[i].parent, b.nodes[i].parent);
+    EXPECT_EQ(a.nodes[i].children, b.nodes[i].children);
+    EXPECT_EQ(a.nodes[i].level, b.nodes[i].level);
+    EXPECT_TRUE(a.nodes[i].superquadric.a == b.nodes[i].superquadric.a);
+    EXPECT_EQ(a.nodes[i].superquadric.e1, b.nodes[i].superquadric.e1);
+    EXPECT_EQ(a.nodes[i].superquadric.e2, b.nodes[i].superquadric.e2);
+    EXPECT_TRUE(a.nodes[i].superquadric.X_OS.matrix() == b.nodes[i].superquadric.X_OS.matrix());
+    EXPECT_EQ(a.nodes[i].fit_error, b.nodes[i].fit_error);
+    EXPECT_EQ(a.nodes[i].rms_distance, b.nodes[i].rms_distance);
+    EXPECT_EQ(a.nodes[i].fit_status, b.nodes[i].fit_status);
+    EXPECT_EQ(a.nodes[i].point_indices, b.nodes[i].point_indices);
+  }
+  EXPECT_EQ(a.stats.fits, b.stats.fits);
+  EXPECT_EQ(a.stats.fit_iterations, b.stats.fit_iterations);
+  // Plans identically.
+  const planner::PlanResult replanned = planner::Plan(*Box().model, b, Box().config);
+  ASSERT_EQ(replanned.evaluations.size(), Box().result.evaluations.size());
+  for (std::size_t i = 0; i < replanned.evaluations.size(); ++i) {
+    ExpectSame(replanned.evaluations[i].candidate, Box().result.evaluations[i].candidate);
+    ExpectSame(replanned.evaluations[i].result, Box().result.evaluations[i].result);
+  }
+}
+
+TEST(TreeTest, BadTreesAreRefusedNamingTheField) {
+  TreeMessage m{"job-4", "", false, Box().tree, 0.0};
+  const TreeOut out(m);
+  dtgrasp_msg_DecompositionTree s = out.sample();
+  std::vector<dtgrasp_msg_DecompositionNode> nodes(s.nodes._buffer, s.nodes._buffer + s.nodes._length);
+  nodes[1].superquadric.X_OS.rotation[0] = 2.0;
+  s.nodes = transport::Borrow<dds_sequence_dtgrasp_msg_DecompositionNode>(nodes);
+  DTGRASP_EXPECT_THROWS_MESSAGE(DecodeTree(s), BadSample, "DecompositionTree.nodes[1].superquadric.X_OS.rotation: |R^T R - I| = ");
+  nodes[1] = out.sample().nodes._buffer[1];
+  nodes[2].fit_status = static_cast<dtgrasp_msg_FitStatus>(5);
+  DTGRASP_EXPECT_THROWS_MESSAGE(DecodeTree(s), BadSample, "DecompositionTree.nodes[2].fit_status = 5 is not one of the 3");
+  nodes[2] = out.sample().nodes._buffer[2];
+  nodes.pop_back();
+  s.nodes = transport::Borrow<dds_sequence_dtgrasp_msg_DecompositionNode>(nodes);
+  DTGRASP_EXPECT_THROWS_MESSAGE(DecodeTree(s), BadSample, "DecompositionTree: ");
+}
+
+TEST(WorkTest, AssignmentsWorkerStatusAndRoundsRoundTrip) {
+  WorkAssignment w{"w1", "job-5", 1, 1, 77, 2, 30000, {}};
+  for (const planner::Evaluation& e : Box().result.evaluations) w.candidates.push_back(e.candidate);
+  const WorkAssignmentOut out(w);
+  const WorkAssignment back = DecodeWorkAssignment(out.sample());
+  EXPECT_EQ(back.worker_id, "w1");
+  EXPECT_EQ(back.batch_id, 77u);
+  EXPECT_EQ(back.epoch, 2u);
+  EXPECT_EQ(back.deadline_ms, 30000u);
+  ASSERT_EQ(back.candidates.size(), w.candidates.size());
+  for (std::size_t i = 0; i < w.candidates.size(); ++i) ExpectSame(back.candidates[i], w.candidates[i]);
+
+  dtgrasp_msg_WorkAssignment bad = out.sample();
+  std::vector<dtgrasp_msg_Candidate> candidates(bad.candidates._buffer, bad.candidates._buffer + bad.candidates._length);
+  candidates[3].p_OA[1] = kNan;
+  bad.candidates = transport::Borrow<dds_sequence_dtgrasp_msg_Candidate>(candidates);
+  DTGRASP_EXPECT_THROWS_MESSAGE(DecodeWorkAssignment(bad), BadSample, "WorkAssignment.candidates[3].p_OA[1] = nan is not finite");
+
+  WorkerStatus status{"w1", "host", 1234, 4, 2, 3, WorkerState::kBusy, "job-5", 10, 1000, 25.5, 1, 2};
+  const WorkerStatus sback = DecodeWorkerStatus(Encode(status));
+  EXPECT_EQ(sback.worker_id, "w1");
+  EXPECT_EQ(sback.state, WorkerState::kBusy);
+  EXPECT_EQ(sback.rate, 25.5);
+  EXPECT_EQ(sback.candidates_done, 1000u);
+  dtgrasp_msg_WorkerStatus sbad = Encode(status);
+  sbad.busy = 5;
+  DTGRASP_EXPECT_THROWS_MESSAGE(DecodeWorkerStatus(sbad), BadSample, "WorkerStatus.busy = 5 is more than slots = 4");
+
+  PlanRounds r;
+  r.job_id = "job-5";
+  r.rounds = Box().result.stats.levels;
+  r.planned_rounds = 1;
+  r.complete = true;
+  r.current = {0, 0, 0, 0, 0};
+  const PlanRoundsOut rout(r);
+  const PlanRounds rback = DecodePlanRounds(rout.sample());
+  ASSERT_EQ(rback.rounds.size(), r.rounds.size());
+  const planner::LevelStats &a = r.rounds[0], &b = rback.rounds[0];
+  EXPECT_EQ(a.level, b.level);
+  EXPECT_EQ(a.nodes, b.nodes);
+  EXPECT_EQ(a.generated, b.generated);
+  EXPECT_EQ(a.simulated, b.simulated);
+  EXPECT_EQ(a.start_in_collision, b.start_in_collision);
+  EXPECT_EQ(a.missed, b.missed);
+  EXPECT_EQ(a.not_force_closure, b.not_force_closure);
+  EXPECT_EQ(a.quality_failed, b.quality_failed);
+  EXPECT_EQ(a.force_closure, b.force_closure);
+  EXPECT_EQ(a.stable, b.stable);
+  EXPECT_EQ(a.quality_fallbacks, b.quality_fallbacks);
+  EXPECT_EQ(a.flat_nodes, b.flat_nodes);
+  EXPECT_EQ(a.best_epsilon, b.best_epsilon);
+  EXPECT_EQ(a.seconds, b.seconds);
+  EXPECT_TRUE(rback.complete);
+}
+
+TEST(ResultsTest, RealSimulationResultsRoundTripBitForBit) {
+  const auto& evaluations = Box().result.evaluations;
+  std::size_t with_contacts = 0;
+  for (const auto& e : evaluations) with_contacts += e.result.contacts.empty() ? 0 : 1;
+  ASSERT_GT(with_contacts, 0u) << "the plan has no grasp with contacts to test on";
+  SimResults r{"job-6", "w2", 5, 1, 1, evaluations, 1.5};
+  const SimResultsOut out(r);
+  const SimResults back = DecodeSimResults(out.sample());
+  EXPECT_EQ(back.worker_id, "w2");
+  EXPECT_EQ(back.evaluation_seconds, 1.5);
+  ASSERT_EQ(back.results.size(), evaluations.size());
+  for (std::size_t i = 0; i < evaluations.size(); ++i) {
+    ExpectSame(back.results[i].candidate, evaluations[i].candidate);
+    ExpectSame(back.results[i].result, evaluations[i].result);
+  }
+}
+
+TEST(ResultsTest, GraspSetRoundTripsBitForBit) {
+  const planner::PlanResult& plan = Box().result;
+  ASSERT_FALSE(plan.grasps.empty());
+  GraspSet g{"job-7", JobState::kDone, "", plan.stats, "hash", plan.grasps, "/var/dtgrasp/job-7", 3};
+  const GraspSetOut out(g);
+  const GraspSet back = DecodeGraspSet(out.sample());
+  EXPECT_EQ(back.state, JobState::kDone);
+  EXPECT_EQ(back.archive_path, g.archive_path);
+  EXPECT_EQ(back.stats.simulated, plan.stats.simulated);
+  EXPECT_EQ(back.stats.distinct, plan.stats.distinct);
+  EXPECT_EQ(back.stats.best_epsilon, plan.stats.best_epsilon);
+  ASSERT_EQ(back.grasps.size(), plan.grasps.size());
+  for (std::size_t i = 0; i < plan.grasps.size(); ++i) {
+    const planner::Grasp &a = plan.grasps[i], &b = back.grasps[i];
+    EXPECT_EQ(a.rank, b.rank);
+    EXPECT_EQ(a.id, b.id);
+    EXPECT_EQ(a.level, b.level);
+    EXPECT_EQ(a.node, b.node);
+    EXPECT_EQ(a.epsilon, b.epsilon);
+    EXPECT_EQ(a.volume, b.volume);
+    EXPECT_EQ(a.stable, b.stable);
+    EXPECT_EQ(a.cluster_size, b.cluster_size);
+    ExpectSame(a.candidate, b.candidate);
+    ExpectSame(a.result, b.result);
+  }
+  dtgrasp_msg_GraspSet bad = out.sample();
+  bad.state = dtgrasp_msg_JOB_RANKING;
+  DTGRASP_EXPECT_THROWS_MESSAGE(DecodeGraspSet(bad), BadSample, "GraspSet.state = ranking is neither done nor failed");
+}
+
+}  // namespace
+}  // namespace dtgrasp::messages
