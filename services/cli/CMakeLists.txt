@@ -8,7 +8,7 @@ add_executable(dtgrasp
   evaluate.cpp
   plan.cpp
 )
-target_link_libraries(dtgrasp PRIVATE dtgrasp::geometry dtgrasp::objects dtgrasp::archive dtgrasp::cache dtgrasp::superquadric dtgrasp::quality dtgrasp::sim dtgrasp::planner dtgrasp::hand CLI11::CLI11 Threads::Threads)
+target_link_libraries(dtgrasp PRIVATE dtgrasp::geometry dtgrasp::objects dtgrasp::archive dtgrasp::cache dtgrasp::superquadric dtgrasp::quality dtgrasp::sim dtgrasp::planner dtgrasp::hand dtgrasp::messages CLI11::CLI11 Threads::Threads)
 
 include(GNUInstallDirs)
 install(TARGETS dtgrasp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -25,6 +25,7 @@
 #include "geometry/summary.h"
 #include "hand/hand_mesh.h"
 #include "hand/hand_model.h"
+#include "messages/job.h"
 #include "planner/planner.h"
 #include "planner/scale.h"
 #include "progress.h"
@@ -44,6 +45,10 @@ struct PlanOptions {
   std::string hand;
   bool no_cache = false;
   bool force = false;
+  int threads = 0;
+  /// The job's parameters as a DDS JobRequest carries them: messages::ToPlannerConfig
+  /// maps them to the config, so `plan` and the services plan alike.
+  dtgrasp_msg_PlanParams params = messages::DefaultPlanParams();
   planner::PlannerConfig config;
 };
 
@@ -152,20 +157,20 @@ void CheckScale(const std::string& file, const geometry::TriangleMesh& mesh, geo
 
 void RegisterPlan(CLI::App& app) {
   auto opts = std::make_shared<PlanOptions>();
-  auto& c = opts->config;
+  auto& c = opts->params;
   CLI::App* cmd = app.add_subcommand("plan", "Plan stable grasps on a mesh: decompose, sample candidates on the tree, "
                                              "simulate, rank");
   cmd->add_option("mesh", opts->mesh, "Mesh file (any format assimp reads)")->required();
   cmd->add_option("--units", opts->units, "Length unit of the file's coordinates")
       ->check(CLI::IsMember({"m", "cm", "mm", "in"}))
       ->default_val("m");
-  cmd->add_option("--leaves", c.decomposition.leaves, "n: leaves of the decomposition tree")->default_val(6);
+  cmd->add_option("--leaves", c.leaves, "n: leaves of the decomposition tree")->default_val(c.leaves);
   cmd->add_option("--mode", opts->mode, "greedy (stop at the first level reaching the threshold), full (all 2n-1 "
                                         "nodes) or level=K (the K-part decomposition only)")
       ->default_val("greedy");
-  cmd->add_option("--threshold", c.threshold, "ε of a stable grasp (and greedy's stop)")->default_val(0.1);
-  cmd->add_option("--top", c.top, "Distinct grasps to report")->default_val(10);
-  cmd->add_option("--threads", c.threads,
+  cmd->add_option("--threshold", c.quality_threshold, "ε of a stable grasp (and greedy's stop)")->default_val(c.quality_threshold);
+  cmd->add_option("--top", c.top_k, "Distinct grasps to report")->default_val(c.top_k);
+  cmd->add_option("--threads", opts->threads,
                   "Simulation threads (0: one per core), at most " + std::to_string(planner::kMaxThreads) +
                       "; results do not depend on it")
       ->check(CLI::Range(0, planner::kMaxThreads))
@@ -182,22 +187,27 @@ void RegisterPlan(CLI::App& app) {
   cmd->add_flag("--force", opts->force,
                 "Plan even on an object far outside the hand's scale (over 10 times its span or under "
                 "1/100)");
-  cmd->add_option("--spacing", c.candidates.spacing, "Approach points on each superquadric, m apart")
-      ->default_val(c.candidates.spacing);
-  cmd->add_option("--standoff", c.candidates.standoff, "Start distance of the palm off the superquadric, m")
-      ->default_val(c.candidates.standoff);
-  cmd->add_option("--mu", c.simulation.mu, "Friction coefficient (rubber on plastic: 1.0)")->default_val(1.0);
-  cmd->add_option("--points", c.decomposition.sample_points, "Surface points for the decomposition")
+  cmd->add_option("--spacing", c.spacing, "Approach points on each superquadric, m apart")->default_val(c.spacing);
+  cmd->add_option("--standoff", c.standoff, "Start distance of the palm off the superquadric, m")
+      ->default_val(c.standoff);
+  cmd->add_option("--mu", c.friction_mu, "Friction coefficient (rubber on plastic: 1.0)")->default_val(c.friction_mu);
+  cmd->add_option("--points", c.sample_points, "Surface points for the decomposition")
       ->check(Unsigned())
-      ->default_val(c.decomposition.sample_points);
-  cmd->add_option("--seed", c.decomposition.seed, "Seed of the surface sampling")->check(Unsigned())->default_val(1);
+      ->default_val(c.sample_points);
+  cmd->add_option("--seed", c.seed, "Seed of the surface sampling")->check(Unsigned())->default_val(c.seed);
   cmd->add_option("--hand", opts->hand, "Hand grasp config (YAML); default the Barrett hand");
   cmd->add_option("-o,--output", opts->output, "Directory for grasps.json, grasps.pb and scene.glb");
   cmd->add_option("--cache", opts->cache_dir, "Decomposition cache directory");
   cmd->add_flag("--no-cache", opts->no_cache, "Neither read nor write the decomposition cache");
   cmd->callback([opts]() {
     auto& config = opts->config;
-    std::tie(config.mode, config.level) = planner::ParseMode(opts->mode);
+    planner::PlannerConfig mode;
+    std::tie(mode.mode, mode.level) = planner::ParseMode(opts->mode);
+    const dtgrasp_msg_PlanParams parsed = messages::ToPlanParams(mode);
+    opts->params.mode = parsed.mode;
+    opts->params.single_level = parsed.single_level;
+    config = messages::ToPlannerConfig(opts->params);
+    config.threads = opts->threads;
     config.Validate();
     if (const unsigned cores = std::thread::hardware_concurrency();
         cores > 0 && static_cast<unsigned>(config.threads) > cores) {
