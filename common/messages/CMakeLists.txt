@@ -9,5 +9,5 @@ add_library(dtgrasp_messages
 add_library(dtgrasp::messages ALIAS dtgrasp_messages)
 target_include_directories(dtgrasp_messages PUBLIC ${PROJECT_SOURCE_DIR}/common)
 target_link_libraries(dtgrasp_messages
-  PUBLIC dtgrasp::transport dtgrasp::planner dtgrasp::sim dtgrasp::superquadric dtgrasp::geometry
+  PUBLIC dtgrasp::transport dtgrasp::pipeline dtgrasp::planner dtgrasp::sim dtgrasp::superquadric dtgrasp::geometry
          dtgrasp::hand dtgrasp::idl)

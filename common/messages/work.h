@@ -9,6 +9,7 @@
 
 #include "dtgrasp.h"
 #include "messages/messages.h"
+#include "pipeline/coordinator.h"
 #include "planner/planner.h"
 
 namespace dtgrasp::messages {
@@ -69,25 +70,10 @@ dtgrasp_msg_WorkerStatus Encode(const WorkerStatus& status);
 /// Throws BadSample (empty worker_id, state out of range, slots 0, busy > slots).
 WorkerStatus DecodeWorkerStatus(const dtgrasp_msg_WorkerStatus& sample);
 
-/// The round in progress of a PlanRounds.
-struct RoundProgress {
-  int round = 0;  ///< 0: none
-  int level = 0;
-  std::size_t generated = 0;
-  std::size_t dispatched = 0;
-  std::size_t done = 0;
-};
-
-struct PlanRounds {
-  std::string job_id;
-  std::vector<planner::LevelStats> rounds;  ///< completed, in planning order
-  int planned_rounds = 0;
-  bool complete = false;
-  bool greedy_stopped = false;
-  bool budget_reached = false;
-  RoundProgress current;
-  std::int64_t stamp_us = 0;
-};
+/// PlanRounds (the candidates service's report of a job's rounds) is the pipeline's own
+/// struct: the Coordinator makes it and the Collector reads it (pipeline/coordinator.h).
+using pipeline::PlanRounds;
+using pipeline::RoundProgress;
 
 class PlanRoundsOut {
  public:

@@ -33,8 +33,8 @@ std::size_t Collector::OnResults(const std::string& id, int round, const std::ve
   return added;
 }
 
-void Collector::OnReport(const RoundsReport& report) {
-  const auto it = jobs_.find(report.job);
+void Collector::OnReport(const PlanRounds& report) {
+  const auto it = jobs_.find(report.job_id);
   if (it == jobs_.end()) return;
   it->second.report = report;
 }
@@ -42,9 +42,9 @@ void Collector::OnReport(const RoundsReport& report) {
 std::size_t Collector::Missing(const Job& job) {
   if (!job.report) return 0;
   std::size_t missing = 0;
-  for (std::size_t r = 0; r < job.report->levels.size(); ++r) {
+  for (std::size_t r = 0; r < job.report->rounds.size(); ++r) {
     const std::size_t in = r < job.per_round.size() ? job.per_round[r] : 0;
-    const std::size_t due = job.report->levels[r].simulated;
+    const std::size_t due = job.report->rounds[r].simulated;
     if (in < due) missing += due - in;
   }
   return missing;
@@ -72,14 +72,14 @@ planner::PlanResult Collector::Finish(const std::string& id) const {
     throw std::logic_error("Collector::Finish: job " + id + " is not ready to rank");
   }
   const Job& job = jobs_.at(id);
-  const RoundsReport& report = *job.report;
+  const PlanRounds& report = *job.report;
   // Planning order: round, then candidate id (the map's order). Only the reported rounds:
   // results of a round a restarted candidates service never reached do not belong.
   std::vector<planner::Evaluation> evaluations;
   for (const auto& [key, e] : job.results) {
-    if (key.first <= static_cast<int>(report.levels.size())) evaluations.push_back(e);
+    if (key.first <= static_cast<int>(report.rounds.size())) evaluations.push_back(e);
   }
-  planner::PlanStats stats = planner::SumRounds(report.levels);
+  planner::PlanStats stats = planner::SumRounds(report.rounds);
   stats.greedy_stopped = report.greedy_stopped;
   stats.budget_reached = report.budget_reached;
   return planner::RankAndCluster(std::move(evaluations), std::move(stats), job.config);

@@ -44,7 +44,7 @@ class Collector {
   /// unknown job are dropped (0).
   std::size_t OnResults(const std::string& job, int round, const std::vector<planner::Evaluation>& results);
   /// The candidates service's latest report for the job (replaces the previous one).
-  void OnReport(const RoundsReport& report);
+  void OnReport(const PlanRounds& report);
 
   /// Progress of the job, or nullopt for an unknown job.
   std::optional<CollectedProgress> Progress(const std::string& job) const;
@@ -60,7 +60,7 @@ class Collector {
     planner::PlannerConfig config;
     std::map<std::pair<int, planner::CandidateId>, planner::Evaluation> results;
     std::vector<std::size_t> per_round;  // results in, by round - 1
-    std::optional<RoundsReport> report;
+    std::optional<PlanRounds> report;
   };
   static std::size_t Missing(const Job& job);
 

@@ -48,6 +48,8 @@ std::string Coordinator::Advance(const std::string& id, Job& job, dispatch::Time
       job.round.reset();
       job.item_of.clear();
       job.results.clear();
+      job.sent.clear();
+      job.dispatched = 0;
       job.done = 0;
     }
     if (job.planning->done()) return "";
@@ -59,6 +61,7 @@ std::string Coordinator::Advance(const std::string& id, Job& job, dispatch::Time
     const planner::Round& round = *job.round;
     for (std::size_t i = 0; i < round.candidates.size(); ++i) job.item_of.emplace(round.candidates[i].id, i);
     job.results.assign(round.candidates.size(), std::nullopt);
+    job.sent.assign(round.candidates.size(), false);
     job.started = now;
     dispatcher_.AddRound(id, static_cast<dispatch::RoundId>(round.index + 1),
                          static_cast<std::uint32_t>(round.candidates.size()), now);
@@ -69,11 +72,17 @@ std::string Coordinator::Advance(const std::string& id, Job& job, dispatch::Time
 std::vector<WorkBatch> Coordinator::Assign(dispatch::Time now) {
   std::vector<WorkBatch> out;
   for (dispatch::Assignment& a : dispatcher_.Assign(now)) {
-    const Job& job = *jobs_.at(a.job);
+    Job& job = *jobs_.at(a.job);
     WorkBatch batch;
     batch.level = job.round->level.level;
     batch.candidates.reserve(a.items.size());
-    for (dispatch::ItemIndex i : a.items) batch.candidates.push_back(job.round->candidates.at(i));
+    for (dispatch::ItemIndex i : a.items) {
+      batch.candidates.push_back(job.round->candidates.at(i));
+      if (!job.sent[i]) {
+        job.sent[i] = true;
+        ++job.dispatched;
+      }
+    }
     batch.assignment = std::move(a);
     out.push_back(std::move(batch));
   }
@@ -133,23 +142,24 @@ ResultsOutcome Coordinator::OnResults(const dispatch::WorkerId& worker, const st
   return out;
 }
 
-std::optional<RoundsReport> Coordinator::Report(const std::string& id) const {
+std::optional<PlanRounds> Coordinator::Report(const std::string& id) const {
   const auto it = jobs_.find(id);
   if (it == jobs_.end()) return std::nullopt;
   const Job& job = *it->second;
-  RoundsReport r;
-  r.job = id;
+  PlanRounds r;
+  r.job_id = id;
   const planner::PlanStats& stats = job.planning->stats();
-  r.levels = stats.levels;
+  r.rounds = stats.levels;
   r.planned_rounds = job.planning->planned_rounds();
   r.complete = job.planning->done();
   r.greedy_stopped = stats.greedy_stopped;
   r.budget_reached = stats.budget_reached;
   if (job.round) {
-    r.round = job.round->index + 1;
-    r.level = job.round->level.level;
-    r.round_candidates = job.results.size();
-    r.round_done = job.done;
+    r.current.round = job.round->index + 1;
+    r.current.level = job.round->level.level;
+    r.current.generated = job.results.size();
+    r.current.dispatched = job.dispatched;
+    r.current.done = job.done;
   }
   return r;
 }

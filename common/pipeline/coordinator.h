@@ -14,6 +14,7 @@
 // Not thread-safe: one thread (the service's DDS loop) owns a Coordinator.
 
 #include <cstddef>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <optional>
@@ -26,21 +27,27 @@
 
 namespace dtgrasp::pipeline {
 
-/// Where a job's plan stands: what the candidates service publishes for the ranker and
-/// the monitors after each change.
-struct RoundsReport {
-  std::string job;
+/// The round in progress of a PlanRounds.
+struct RoundProgress {
+  int round = 0;  ///< 0: none
+  int level = 0;
+  std::size_t generated = 0;   ///< candidates of the round (under the budget: those simulated)
+  std::size_t dispatched = 0;  ///< of them handed to a worker at least once
+  std::size_t done = 0;        ///< of them with a result
+};
+
+/// Where a job's plan stands: what the candidates service publishes (topic
+/// rt/dtgrasp/rounds) for the ranker and the monitors after each change.
+struct PlanRounds {
+  std::string job_id;
   /// Counters of every completed round, in planning order (planner::LevelStats).
-  std::vector<planner::LevelStats> levels;
+  std::vector<planner::LevelStats> rounds;
   int planned_rounds = 0;  ///< rounds at most
   bool complete = false;   ///< no round follows: the ranker may rank once it has every result
   bool greedy_stopped = false;
   bool budget_reached = false;
-  /// The round in progress (0 when none): its number, level, candidates and results in.
-  int round = 0;
-  int level = 0;
-  std::size_t round_candidates = 0;
-  std::size_t round_done = 0;
+  RoundProgress current;
+  std::int64_t stamp_us = 0;  ///< set by the publisher
 };
 
 /// A batch to publish to one worker: the assignment and its candidates (items in order).
@@ -105,7 +112,7 @@ class Coordinator {
                            const std::vector<planner::Evaluation>& results, dispatch::Time now);
 
   /// The job's report, or nullopt for an unknown job.
-  std::optional<RoundsReport> Report(const std::string& job) const;
+  std::optional<PlanRounds> Report(const std::string& job) const;
 
   const dispatch::Dispatcher& dispatcher() const { return dispatcher_; }
 
@@ -117,6 +124,8 @@ class Coordinator {
     std::optional<planner::Round> round;          // in progress
     std::map<planner::CandidateId, std::size_t> item_of;
     std::vector<std::optional<sim::EvalResult>> results;
+    std::vector<bool> sent;  // item handed to a worker at least once
+    std::size_t dispatched = 0;
     std::size_t done = 0;
     dispatch::Time started;
   };

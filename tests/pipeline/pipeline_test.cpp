@@ -242,7 +242,7 @@ TEST(PipelineTest, ResultsForUnknownJobsRoundsAndCandidatesAreRejectedNotCounted
   r = coordinator.OnResults("w", "s", a.round, a.batch, a.epoch, {e, e}, now);
   EXPECT_EQ(r.new_results, 1u);
   EXPECT_EQ(r.duplicates, 1u);
-  EXPECT_EQ(coordinator.Report("s")->round_done, 1u);
+  EXPECT_EQ(coordinator.Report("s")->current.done, 1u);
 }
 
 TEST(PipelineTest, CollectorIsReadyOnlyWithACompleteReportAndEveryResult) {
@@ -256,10 +256,10 @@ TEST(PipelineTest, CollectorIsReadyOnlyWithACompleteReportAndEveryResult) {
   e.result.epsilon = 0.25;
   EXPECT_EQ(collector.OnResults("j", 1, {e, e}), 1u);
   EXPECT_EQ(collector.OnResults("unknown", 1, {e}), 0u);
-  RoundsReport report;
-  report.job = "j";
-  report.levels.resize(1);
-  report.levels[0].simulated = 2;
+  PlanRounds report;
+  report.job_id = "j";
+  report.rounds.resize(1);
+  report.rounds[0].simulated = 2;
   report.complete = true;
   collector.OnReport(report);
   EXPECT_EQ(collector.Progress("j")->missing, 1u);
