@@ -6,7 +6,11 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <cstdlib>
 #include <exception>
+#include <filesystem>
+#include <stdexcept>
+#include <vector>
 #include <iostream>
 #include <sstream>
 
@@ -52,6 +56,32 @@ void StopSignal::Wait() {
 void StopSignal::Attach(transport::GuardCondition* guard) {
   guard_ = guard;
   if (guard != nullptr && requested_) guard->Trigger();
+}
+
+std::string UseLoopbackConfigUnlessSet() {
+  if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && *uri != '\0') return uri;
+  std::vector<std::filesystem::path> folders;
+  if (const char* dir = std::getenv("DTGRASP_CONFIG_DIR"); dir != nullptr && *dir != '\0') {
+    folders.emplace_back(dir);
+  } else {
+    std::error_code ec;
+    const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (!ec) folders.push_back((exe.parent_path() / DTGRASP_CONFIG_RELATIVE_TO_EXECUTABLE).lexically_normal());
+    folders.emplace_back(DTGRASP_CONFIG_SOURCE_DIR);
+  }
+  std::string looked;
+  for (const std::filesystem::path& folder : folders) {
+    const std::filesystem::path file = folder / "cyclonedds-local.xml";
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(file, ec)) {
+      const std::string uri = "file://" + std::filesystem::absolute(file).string();
+      setenv("CYCLONEDDS_URI", uri.c_str(), 1);
+      return uri;
+    }
+    looked += (looked.empty() ? "" : ", ") + file.string();
+  }
+  throw std::runtime_error("CYCLONEDDS_URI is not set and the loopback configuration is not found (looked for " +
+                           looked + "): set CYCLONEDDS_URI or DTGRASP_CONFIG_DIR");
 }
 
 std::int64_t NowMicros() {

@@ -44,6 +44,16 @@ class StopSignal {
   std::thread thread_;
 };
 
+/// The Cyclone DDS configuration every dtgrasp process uses: the one CYCLONEDDS_URI
+/// names, or, when it is unset, dtgrasp's loopback-only configuration
+/// (cyclonedds-local.xml: interface lo, no multicast, peers on 127.0.0.1), which this
+/// sets CYCLONEDDS_URI to, so that no dtgrasp process ever falls back on Cyclone's default
+/// (multicast on every interface). The file is found in $DTGRASP_CONFIG_DIR, else next to
+/// the executable where `cmake --install` puts it (bin/../share/dtgrasp/config), else in
+/// the source tree. Call before creating the participant. Returns the URI in force.
+/// Throws std::runtime_error when CYCLONEDDS_URI is unset and no such file is found.
+std::string UseLoopbackConfigUnlessSet();
+
 /// Microseconds since the Unix epoch (UTC), as the messages' stamp_us.
 std::int64_t NowMicros();
 
