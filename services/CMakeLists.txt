@@ -1,2 +1,7 @@
+include(GNUInstallDirs)
 add_subdirectory(common)
+add_subdirectory(decomposer)
+add_subdirectory(sim-worker)
+add_subdirectory(candidates)
+add_subdirectory(ranker)
 add_subdirectory(cli)

@@ -178,6 +178,10 @@ class Writer {
   /// serialise (e.g. a bounded string or sequence over its bound).
   void Write(const T& sample) { internal::Check(dds_write(entity_.handle(), &sample), "dds_write"); }
 
+  /// Disposes the instance whose key fields `key` holds (the other fields are not read):
+  /// readers see it NOT_ALIVE_DISPOSED and the writer drops its history. Throws DdsError.
+  void Dispose(const T& key) { internal::Check(dds_dispose(entity_.handle(), &key), "dds_dispose"); }
+
   /// Readers currently matched.
   std::uint32_t MatchedReaders() const {
     return internal::MatchedCount(entity_.handle(), internal::MatchKind::kPublication);

@@ -1,0 +1,329 @@
+// dtgrasp-ranker [--results DIR] [--domain N]
+//
+// Collects every job's simulation results by (round, candidate) — a duplicate is
+// harmless, nothing is counted twice (pipeline::Collector) — and publishes its JobStatus
+// (SIMULATING with the progress, about twice a second). When the candidates service
+// reports the plan complete and every result is in, it ranks and clusters them with the
+// planner's own final stages, computes the reported grasps' volumes on the job's mesh,
+// writes the same archive as `dtgrasp plan -o` (DIR/<job>/grasps.json, grasps.pb) and
+// publishes the GraspSet and JobStatus DONE.
+//
+// Not yet: a ranker restarted mid-job has lost the results it had; such a job fails with
+// a status that says so (results missing long after their round completed) instead of
+// hanging. Finished jobs are not republished after a restart.
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+
+#include "archive/archive.h"
+#include "archive/plan.h"
+#include "hand/hand_model.h"
+#include "messages/job.h"
+#include "messages/results.h"
+#include "messages/tree.h"
+#include "messages/work.h"
+#include "pipeline/collector.h"
+#include "service.h"
+#include "sim/sim.h"
+#include "topics.h"
+#include "transport/qos.h"
+#include "transport/sequence.h"
+
+namespace dtgrasp {
+namespace {
+
+constexpr std::string_view kName = "ranker";
+using Clock = std::chrono::steady_clock;
+constexpr auto kStatusPeriod = std::chrono::milliseconds(500);
+// Results still missing this long after the report of their round completing are lost.
+constexpr auto kMissingGrace = std::chrono::seconds(20);
+
+struct Options {
+  std::string results = "results";
+  int domain = -1;
+};
+
+bool Final(dtgrasp_msg_JobState state) {
+  return state == dtgrasp_msg_JOB_DONE || state == dtgrasp_msg_JOB_FAILED || state == dtgrasp_msg_JOB_CANCELLED;
+}
+
+class Ranker {
+ public:
+  Ranker(const Options& options, const transport::Participant& participant)
+      : options_(options),
+        topics_(participant),
+        requests_(participant, topics_.job_request, transport::qos::Jobs()),
+        trees_(participant, topics_.tree, transport::qos::State()),
+        rounds_(participant, topics_.rounds, transport::qos::State()),
+        results_(participant, topics_.sim_results, transport::qos::Results()),
+        statuses_(participant, topics_.job_status, transport::qos::Status()),
+        status_(participant, topics_.job_status, transport::qos::Status()),
+        grasps_(participant, topics_.grasp_set, transport::qos::State()) {}
+
+  void AttachTo(transport::Waitset& waitset) {
+    waitset.Attach(requests_);
+    waitset.Attach(trees_);
+    waitset.Attach(rounds_);
+    waitset.Attach(results_);
+    waitset.Attach(statuses_);
+  }
+
+  void Drain() {
+    for (auto loan = requests_.Take(1); !loan.empty(); loan = requests_.Take(1)) {
+      if (!loan.info(0).valid_data) continue;
+      const std::string id(transport::GetString(loan[0].job_id));
+      if (finished_.count(id) > 0 || jobs_.count(id) > 0) continue;
+      try {
+        messages::Job job = messages::DecodeJobRequest(loan[0]);
+        collector_.StartJob(id, job.config);
+        jobs_[id].job = std::move(job);
+      } catch (const std::exception&) {
+        // The decomposer fails it with the reason.
+      }
+    }
+    for (auto loan = trees_.Take(1); !loan.empty(); loan = trees_.Take(1)) {
+      if (!loan.info(0).valid_data) continue;
+      const std::string id(transport::GetString(loan[0].job_id));
+      const auto it = jobs_.find(id);
+      if (it == jobs_.end()) continue;
+      try {
+        it->second.tree = messages::DecodeTree(loan[0]);
+      } catch (const std::exception&) {
+        // The candidates service fails it with the reason.
+      }
+    }
+    for (auto loan = rounds_.Take(4); !loan.empty(); loan = rounds_.Take(4)) {
+      for (std::size_t i = 0; i < loan.size(); ++i) {
+        if (!loan.info(i).valid_data) continue;
+        try {
+          const messages::PlanRounds r = messages::DecodePlanRounds(loan[i]);
+          const auto it = jobs_.find(r.job_id);
+          if (it == jobs_.end()) continue;
+          if (!it->second.rounds || it->second.rounds->rounds.size() != r.rounds.size()) {
+            it->second.report_changed = Clock::now();
+          }
+          it->second.rounds = r;
+          collector_.OnReport(r);
+        } catch (const std::exception& e) {
+          service::Log(kName, std::string(transport::GetString(loan[i].job_id)), std::string("rounds ignored: ") + e.what());
+        }
+      }
+    }
+    for (auto loan = results_.Take(8); !loan.empty(); loan = results_.Take(8)) {
+      for (std::size_t i = 0; i < loan.size(); ++i) {
+        if (!loan.info(i).valid_data) continue;
+        try {
+          const messages::SimResults r = messages::DecodeSimResults(loan[i]);
+          if (jobs_.count(r.job_id) == 0) continue;
+          collector_.OnResults(r.job_id, r.round, r.results);
+          jobs_[r.job_id].evaluation_seconds += r.evaluation_seconds;
+        } catch (const std::exception& e) {
+          service::Log(kName, std::string(transport::GetString(loan[i].job_id)), std::string("results ignored: ") + e.what());
+        }
+      }
+    }
+    for (auto loan = statuses_.Take(16); !loan.empty(); loan = statuses_.Take(16)) {
+      for (std::size_t i = 0; i < loan.size(); ++i) {
+        if (!loan.info(i).valid_data || !Final(loan[i].state) || loan[i].state == dtgrasp_msg_JOB_DONE) continue;
+        const std::string id(transport::GetString(loan[i].job_id));
+        if (jobs_.erase(id) > 0) {
+          collector_.RemoveJob(id);
+          finished_.insert(id);
+          service::Log(kName, id, "dropped: the job failed or was cancelled");
+        }
+      }
+    }
+  }
+
+  /// Publishes progress and finishes the jobs that are ready.
+  void Tick() {
+    const auto now = Clock::now();
+    std::vector<std::string> ready, lost;
+    for (auto& [id, job] : jobs_) {
+      const auto progress = collector_.Progress(id);
+      if (progress->ready && job.tree) {
+        ready.push_back(id);
+        continue;
+      }
+      if (progress->missing > 0 && now - job.report_changed > kMissingGrace) {
+        lost.push_back(id);
+        continue;
+      }
+      if (now - job.last_status >= kStatusPeriod) {
+        Progress(id, job, *progress);
+        job.last_status = now;
+      }
+    }
+    for (const std::string& id : ready) Finish(id);
+    for (const std::string& id : lost) {
+      const std::size_t missing = collector_.Progress(id)->missing;
+      Fail(id, std::to_string(missing) + " results of completed rounds never reached the ranker (was it restarted "
+                                         "mid-job?): submit the job again");
+    }
+  }
+
+ private:
+  struct Job {
+    messages::Job job;
+    std::optional<messages::TreeMessage> tree;
+    std::optional<messages::PlanRounds> rounds;
+    Clock::time_point report_changed = Clock::now();
+    Clock::time_point last_status{};
+    double evaluation_seconds = 0.0;
+  };
+
+  void Write(const messages::JobStatus& status) { status_.Write(messages::JobStatusOut(status).sample()); }
+
+  void Progress(const std::string& id, const Job& job, const pipeline::CollectedProgress& progress) {
+    if (!job.rounds) return;  // the decomposer reports until the plan starts
+    messages::JobStatus s;
+    s.job_id = id;
+    s.state = messages::JobState::kSimulating;
+    const messages::PlanRounds& r = *job.rounds;
+    s.level_count = r.planned_rounds;
+    s.round = r.current.round != 0 ? r.current.round : static_cast<int>(r.rounds.size());
+    s.level = r.current.round != 0 ? r.current.level : (r.rounds.empty() ? 0 : r.rounds.back().level);
+    for (const planner::LevelStats& l : r.rounds) {
+      s.candidates_generated += l.generated;
+      s.levels.push_back({l.level, l.generated, l.simulated, l.stable, l.best_epsilon});
+    }
+    s.candidates_generated += r.current.generated;
+    s.candidates_simulated = progress.results;
+    s.grasps_stable = progress.stable;
+    s.best_quality = progress.best_epsilon;
+    s.rate = job.evaluation_seconds > 0 ? static_cast<double>(progress.results) / job.evaluation_seconds : 0.0;
+    s.message = "level " + std::to_string(s.level) + ": " + std::to_string(r.current.done) + "/" +
+                std::to_string(r.current.generated) + " candidates";
+    s.stamp_us = service::NowMicros();
+    Write(s);
+  }
+
+  void Finish(const std::string& id) {
+    Job& job = jobs_.at(id);
+    messages::JobStatus s;
+    s.job_id = id;
+    s.state = messages::JobState::kRanking;
+    s.stamp_us = service::NowMicros();
+    Write(s);
+    messages::GraspSet set;
+    set.job_id = id;
+    try {
+      planner::PlanResult result = collector_.Finish(id);
+      const auto hand = std::make_shared<const hand::HandModel>(hand::HandModel::Load(hand::HandConfigPath(job.job.hand)));
+      const sim::SimModel model(hand, std::move(job.job.mesh));
+      if (job.job.config.compute_volume) planner::AddVolumes(model, result, 1);
+      set.archive_path = Archive(id, model, job, result);
+      set.state = messages::JobState::kDone;
+      set.stats = result.stats;
+      set.mesh_hash = job.tree->mesh_hash;
+      set.grasps = std::move(result.grasps);
+      set.message = std::to_string(set.stats.distinct) + " distinct grasps, " +
+                    std::to_string(set.stats.distinct_stable) + " stable";
+    } catch (const std::exception& e) {
+      Fail(id, std::string("ranking failed: ") + e.what());
+      return;
+    }
+    set.stamp_us = service::NowMicros();
+    grasps_.Write(messages::GraspSetOut(set).sample());
+    s.state = messages::JobState::kDone;
+    s.best_quality = set.stats.best_epsilon;
+    s.candidates_generated = set.stats.generated;
+    s.candidates_simulated = set.stats.simulated;
+    s.grasps_stable = set.stats.stable;
+    s.level_count = job.rounds->planned_rounds;
+    for (const planner::LevelStats& l : job.rounds->rounds) {
+      s.levels.push_back({l.level, l.generated, l.simulated, l.stable, l.best_epsilon});
+    }
+    s.message = set.message + (set.archive_path.empty() ? "" : "; archive " + set.archive_path);
+    s.stamp_us = service::NowMicros();
+    Write(s);
+    service::Log(kName, id, "done: " + s.message);
+    collector_.RemoveJob(id);
+    jobs_.erase(id);
+    finished_.insert(id);
+  }
+
+  // The same archive as `dtgrasp plan -o`; returns its directory, or "" when it cannot be
+  // written (logged: the GraspSet is the result).
+  std::string Archive(const std::string& id, const sim::SimModel& model, const Job& job,
+                      const planner::PlanResult& result) {
+    const std::filesystem::path dir = std::filesystem::path(options_.results) / id;
+    if (const auto problem = archive::MakeWritableDirectory(dir)) {
+      service::Log(kName, id, "archive not written: " + *problem);
+      return "";
+    }
+    const archive::GraspPlan plan =
+        archive::ToProto(model, job.tree->tree, job.job.config, result, job.tree->mesh_hash, job.job.source);
+    std::ofstream json(dir / "grasps.json");
+    json << archive::ToJson(plan);
+    archive::WriteBinary(dir / "grasps.pb", plan);
+    return std::filesystem::absolute(dir).string();
+  }
+
+  void Fail(const std::string& id, const std::string& message) {
+    service::Log(kName, id, "failed: " + message);
+    messages::JobStatus s;
+    s.job_id = id;
+    s.state = messages::JobState::kFailed;
+    s.message = message;
+    s.stamp_us = service::NowMicros();
+    Write(s);
+    collector_.RemoveJob(id);
+    jobs_.erase(id);
+    finished_.insert(id);
+  }
+
+  const Options& options_;
+  service::Topics topics_;
+  pipeline::Collector collector_;
+  transport::Reader<dtgrasp_msg_JobRequest> requests_;
+  transport::Reader<dtgrasp_msg_DecompositionTree> trees_;
+  transport::Reader<dtgrasp_msg_PlanRounds> rounds_;
+  transport::Reader<dtgrasp_msg_SimResults> results_;
+  transport::Reader<dtgrasp_msg_JobStatus> statuses_;
+  transport::Writer<dtgrasp_msg_JobStatus> status_;
+  transport::Writer<dtgrasp_msg_GraspSet> grasps_;
+  std::map<std::string, Job> jobs_;
+  std::set<std::string> finished_;
+};
+
+}  // namespace
+}  // namespace dtgrasp
+
+int main(int argc, char** argv) {
+  using namespace dtgrasp;
+  service::StopSignal stop;
+  Options options;
+  CLI::App app{"dtgrasp-ranker: ranks each job's results and publishes its grasps", "dtgrasp-ranker"};
+  app.add_option("--results", options.results, "Directory of the archives (DIR/<job>/grasps.json, grasps.pb)")
+      ->default_val(options.results);
+  app.add_option("--domain", options.domain, "DDS domain id (default: the configuration's)")->check(CLI::Range(0, 230));
+  CLI11_PARSE(app, argc, argv);
+  return service::Run(kName, [&] {
+    const std::string uri = service::UseLoopbackConfigUnlessSet();
+    transport::Participant participant(options.domain < 0 ? DDS_DOMAIN_DEFAULT : options.domain);
+    Ranker ranker(options, participant);
+    transport::GuardCondition guard(participant);
+    stop.Attach(&guard);
+    transport::Waitset waitset(participant);
+    ranker.AttachTo(waitset);
+    waitset.Attach(guard);
+    service::Log(kName, "", "started (" + uri + "), archives in " + options.results);
+    while (!stop.requested()) {
+      waitset.Wait(kStatusPeriod);
+      ranker.Drain();
+      ranker.Tick();
+    }
+    stop.Attach(nullptr);
+    service::Log(kName, "", "stopping on signal " + std::to_string(stop.signal()));
+    return 0;
+  });
+}

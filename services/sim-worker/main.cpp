@@ -1,0 +1,301 @@
+// dtgrasp-sim-worker [--id ID] [--slots N] [--domain N] [--max-jobs N]
+//
+// Simulates batches of candidate grasps. Keeps each job's request (mesh, hand, planner
+// config) from the request topic, which is transient-local, so a worker started late
+// joins a running job; reads the WorkAssignments of its own partition (worker-<id>),
+// evaluates each batch with planner::EvaluateCandidate on the original mesh (one model
+// per job, one SimData, one thread: ODE's trimesh queries are serialised in a process,
+// so one worker per core is the unit of scale) and publishes the SimResults. Announces
+// itself on WorkerStatus about every 250 ms (slots = batches it holds at once) and
+// disposes its status on a clean exit. A candidate whose simulation throws (a request
+// the hand cannot do) fails the job with a JobStatus naming it.
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <deque>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include "hand/hand_model.h"
+#include "messages/job.h"
+#include "messages/results.h"
+#include "messages/work.h"
+#include "planner/planner.h"
+#include "service.h"
+#include "sim/sim.h"
+#include "topics.h"
+#include "transport/qos.h"
+#include "transport/sequence.h"
+
+namespace dtgrasp {
+namespace {
+
+constexpr std::string_view kName = "sim-worker";
+using Clock = std::chrono::steady_clock;
+constexpr auto kHeartbeat = std::chrono::milliseconds(250);
+
+struct Options {
+  std::string id;
+  int slots = 2;
+  int domain = -1;
+  std::size_t max_jobs = 16;
+};
+
+std::string HostName() {
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  return host;
+}
+
+class SimWorker {
+ public:
+  SimWorker(const Options& options, const transport::Participant& participant)
+      : options_(options),
+        topics_(participant),
+        requests_(participant, topics_.job_request, transport::qos::Jobs()),
+        statuses_(participant, topics_.job_status, transport::qos::Status()),
+        work_(participant, topics_.work_assignment, transport::qos::Work(), transport::WorkerPartition(options.id)),
+        results_(participant, topics_.sim_results, transport::qos::Results()),
+        heartbeat_(participant, topics_.worker_status, transport::qos::Heartbeat()),
+        failures_(participant, topics_.job_status, transport::qos::Status()) {
+    status_.worker_id = options.id;
+    status_.host = HostName();
+    status_.pid = static_cast<std::int32_t>(getpid());
+    status_.slots = options.slots;
+    status_.threads = 1;
+    status_.started_us = service::NowMicros();
+  }
+
+  void AttachTo(transport::Waitset& waitset) {
+    waitset.Attach(requests_);
+    waitset.Attach(statuses_);
+    waitset.Attach(work_);
+  }
+
+  void Drain() {
+    for (auto loan = requests_.Take(1); !loan.empty(); loan = requests_.Take(1)) {
+      const std::string id(transport::GetString(loan[0].job_id));
+      if (!loan.info(0).valid_data) {
+        if (loan.info(0).instance_state == DDS_IST_NOT_ALIVE_DISPOSED) Forget(id, "request disposed");
+        continue;
+      }
+      try {
+        messages::Job job = messages::DecodeJobRequest(loan[0]);
+        if (jobs_.count(id) == 0) order_.push_back(id);
+        jobs_[id] = std::move(job);
+        while (jobs_.size() > options_.max_jobs) Forget(order_.front(), "too many jobs held");
+      } catch (const std::exception& e) {
+        service::Log(kName, id, std::string("request ignored: ") + e.what());  // the decomposer fails it
+      }
+    }
+    for (auto loan = statuses_.Take(16); !loan.empty(); loan = statuses_.Take(16)) {
+      for (std::size_t i = 0; i < loan.size(); ++i) {
+        if (!loan.info(i).valid_data) continue;
+        const auto state = loan[i].state;
+        if (state == dtgrasp_msg_JOB_DONE || state == dtgrasp_msg_JOB_FAILED || state == dtgrasp_msg_JOB_CANCELLED) {
+          Forget(std::string(transport::GetString(loan[i].job_id)), "job finished");
+        }
+      }
+    }
+    for (auto loan = work_.Take(8); !loan.empty(); loan = work_.Take(8)) {
+      for (std::size_t i = 0; i < loan.size(); ++i) {
+        if (!loan.info(i).valid_data) continue;
+        try {
+          messages::WorkAssignment work = messages::DecodeWorkAssignment(loan[i]);
+          if (work.worker_id != options_.id) continue;  // not ours (a misaddressed sample)
+          queue_.push_back({std::move(work), Clock::now()});
+        } catch (const std::exception& e) {
+          service::Log(kName, std::string(transport::GetString(loan[i].job_id)), std::string("batch ignored: ") + e.what());
+        }
+      }
+    }
+  }
+
+  /// Runs one batch whose job is known; false when none can run now.
+  bool Step() {
+    for (auto it = queue_.begin(); it != queue_.end(); ++it) {
+      const auto job = jobs_.find(it->work.job_id);
+      if (job == jobs_.end()) {
+        if (Clock::now() - it->received > std::chrono::milliseconds(it->work.deadline_ms)) {
+          service::Log(kName, it->work.job_id, "batch " + std::to_string(it->work.batch_id) +
+                                                   " dropped: its job's request never came");
+          queue_.erase(it);
+          return true;
+        }
+        continue;
+      }
+      const Queued batch = std::move(*it);
+      queue_.erase(it);
+      Run(batch.work, job->second);
+      return true;
+    }
+    return false;
+  }
+
+  bool Runnable() const {
+    for (const Queued& q : queue_) {
+      if (jobs_.count(q.work.job_id) > 0) return true;
+    }
+    return false;
+  }
+
+  /// Publishes the status when due (or `now`); returns the time until the next one.
+  Clock::duration Heartbeat(bool force = false) {
+    const auto now = Clock::now();
+    if (force || now - last_beat_ >= kHeartbeat) {
+      status_.busy = static_cast<int>(std::min<std::size_t>(queue_.size(), static_cast<std::size_t>(options_.slots)));
+      if (status_.state != messages::WorkerState::kStopping) {
+        status_.state = queue_.empty() ? messages::WorkerState::kIdle : messages::WorkerState::kBusy;
+      }
+      status_.rate = Rate(now);
+      status_.stamp_us = service::NowMicros();
+      heartbeat_.Write(messages::Encode(status_));
+      last_beat_ = now;
+    }
+    return kHeartbeat - (now - last_beat_);
+  }
+
+  void Stop() {
+    status_.state = messages::WorkerState::kStopping;
+    Heartbeat(true);
+    heartbeat_.Dispose(messages::Encode(status_));
+  }
+
+ private:
+  struct Queued {
+    messages::WorkAssignment work;
+    Clock::time_point received;
+  };
+  struct Model {
+    std::string job;
+    std::unique_ptr<sim::SimModel> model;
+    std::unique_ptr<sim::SimData> data;
+  };
+
+  void Forget(const std::string& id, const std::string& why) {
+    if (jobs_.erase(id) == 0) return;
+    std::erase(order_, id);
+    std::erase_if(queue_, [&](const Queued& q) { return q.work.job_id == id; });
+    if (model_.job == id) model_ = Model{};
+    service::Log(kName, id, "forgotten: " + why);
+  }
+
+  std::shared_ptr<const hand::HandModel> Hand(const std::string& name) {
+    auto& hand = hands_[name];
+    if (!hand) hand = std::make_shared<const hand::HandModel>(hand::HandModel::Load(hand::HandConfigPath(name)));
+    return hand;
+  }
+
+  void Run(const messages::WorkAssignment& work, const messages::Job& job) {
+    status_.job_id = work.job_id;
+    const auto t0 = Clock::now();
+    messages::SimResults out;
+    out.job_id = work.job_id;
+    out.worker_id = options_.id;
+    out.batch_id = work.batch_id;
+    out.epoch = work.epoch;
+    out.round = work.round;
+    try {
+      if (model_.job != work.job_id) {
+        model_ = Model{};  // free the previous job's model first
+        model_.model = std::make_unique<sim::SimModel>(Hand(job.hand), job.mesh);
+        model_.data = std::make_unique<sim::SimData>(*model_.model);
+        model_.job = work.job_id;
+        service::Log(kName, work.job_id, "model built: " + std::to_string(job.mesh.triangles.size()) + " triangles");
+      }
+      out.results.reserve(work.candidates.size());
+      for (const planner::Candidate& c : work.candidates) {
+        out.results.push_back({c, planner::EvaluateCandidate(*model_.model, *model_.data, c, job.config)});
+      }
+    } catch (const std::exception& e) {
+      const std::string message = std::string("simulation failed in batch ") + std::to_string(work.batch_id) + ": " + e.what();
+      service::Log(kName, work.job_id, message);
+      messages::JobStatus failed;
+      failed.job_id = work.job_id;
+      failed.state = messages::JobState::kFailed;
+      failed.message = message;
+      failed.stamp_us = service::NowMicros();
+      failures_.Write(messages::JobStatusOut(failed).sample());
+      Forget(work.job_id, "it failed");
+      return;
+    }
+    out.evaluation_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    results_.Write(messages::SimResultsOut(out).sample());
+    ++status_.batches_done;
+    status_.candidates_done += out.results.size();
+    done_.push_back({Clock::now(), out.results.size()});
+    if (queue_.empty()) status_.job_id.clear();
+  }
+
+  double Rate(Clock::time_point now) {
+    constexpr auto kWindow = std::chrono::seconds(10);
+    while (!done_.empty() && now - done_.front().first > kWindow) done_.pop_front();
+    std::size_t n = 0;
+    for (const auto& d : done_) n += d.second;
+    const double span = std::min(std::chrono::duration<double>(now - started_).count(), 10.0);
+    return span > 0 ? static_cast<double>(n) / span : 0.0;
+  }
+
+  const Options& options_;
+  service::Topics topics_;
+  transport::Reader<dtgrasp_msg_JobRequest> requests_;
+  transport::Reader<dtgrasp_msg_JobStatus> statuses_;
+  transport::Reader<dtgrasp_msg_WorkAssignment> work_;
+  transport::Writer<dtgrasp_msg_SimResults> results_;
+  transport::Writer<dtgrasp_msg_WorkerStatus> heartbeat_;
+  transport::Writer<dtgrasp_msg_JobStatus> failures_;
+  std::map<std::string, messages::Job> jobs_;
+  std::deque<std::string> order_;  // job ids, oldest first
+  std::map<std::string, std::shared_ptr<const hand::HandModel>> hands_;
+  std::deque<Queued> queue_;
+  Model model_;
+  messages::WorkerStatus status_;
+  Clock::time_point last_beat_{};
+  Clock::time_point started_ = Clock::now();
+  std::deque<std::pair<Clock::time_point, std::size_t>> done_;
+};
+
+}  // namespace
+}  // namespace dtgrasp
+
+int main(int argc, char** argv) {
+  using namespace dtgrasp;
+  service::StopSignal stop;
+  Options options;
+  options.id = HostName() + "-" + std::to_string(getpid());
+  CLI::App app{"dtgrasp-sim-worker: simulates batches of candidate grasps", "dtgrasp-sim-worker"};
+  app.add_option("--id", options.id, "Worker id (default: host-pid); its partition is worker-<id>");
+  app.add_option("--slots", options.slots, "Batches held at once (one running, the rest queued)")
+      ->check(CLI::Range(1, 64));
+  app.add_option("--domain", options.domain, "DDS domain id (default: the configuration's)")->check(CLI::Range(0, 230));
+  app.add_option("--max-jobs", options.max_jobs, "Job requests kept at most (oldest forgotten first)")
+      ->check(CLI::Range(1, 1024));
+  CLI11_PARSE(app, argc, argv);
+  return service::Run(kName, [&] {
+    const std::string uri = service::UseLoopbackConfigUnlessSet();
+    transport::Participant participant(options.domain < 0 ? DDS_DOMAIN_DEFAULT : options.domain);
+    SimWorker worker(options, participant);
+    transport::GuardCondition guard(participant);
+    stop.Attach(&guard);
+    transport::Waitset waitset(participant);
+    worker.AttachTo(waitset);
+    waitset.Attach(guard);
+    service::Log(kName, "", "started as " + options.id + " (" + uri + ")");
+    auto next_beat = worker.Heartbeat(true);
+    while (!stop.requested()) {
+      waitset.Wait(worker.Runnable() ? std::chrono::nanoseconds(0) : next_beat);
+      worker.Drain();
+      worker.Step();
+      next_beat = worker.Heartbeat();
+    }
+    worker.Stop();
+    stop.Attach(nullptr);
+    service::Log(kName, "", "stopping on signal " + std::to_string(stop.signal()));
+    return 0;
+  });
+}
