@@ -43,7 +43,10 @@ struct Options {
   std::string id;
   int slots = 2;
   int domain = -1;
-  std::size_t max_jobs = 16;
+  // Requests kept at most: the request topic's own instance limit (qos::Jobs()), so a
+  // burst of jobs is never dropped here; finished jobs are forgotten as their status or
+  // the disposal of their request comes.
+  std::size_t max_jobs = transport::qos::kMaxQueuedRequests;
 };
 
 std::string HostName() {

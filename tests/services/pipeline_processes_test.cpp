@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -261,6 +263,164 @@ TEST_F(PipelineProcessesTest, GraspSetEqualsPlanWithOneTwoAndThreeWorkers) {
     const auto it = counts.find("w" + std::to_string(w));
     ASSERT_NE(it, counts.end()) << "w" << w;
     EXPECT_GT(it->second, 0u) << "w" << w;
+  }
+}
+
+// Waits until the job's status shows at least `simulated` results in; false on timeout
+// or when it finished first.
+bool WaitForProgress(Client& client, const std::string& id, std::size_t simulated,
+                     std::chrono::seconds timeout = 120s) {
+  const auto until = Clock::now() + timeout;
+  while (Clock::now() < until) {
+    if (const auto s = client.Status(id)) {
+      if (s->state == messages::JobState::kSimulating && s->candidates_simulated >= simulated) return true;
+      if (s->state >= messages::JobState::kRanking) return false;
+    }
+    std::this_thread::sleep_for(50ms);
+  }
+  return false;
+}
+
+// A job long enough (several seconds on two workers) to be hit mid-way.
+planner::PlannerConfig LongConfig() {
+  planner::PlannerConfig c = Config(planner::Mode::kFull);
+  c.candidates.spacing = 0.012;
+  return c;
+}
+
+TEST_F(PipelineProcessesTest, KilledStoppedAndLateWorkersLeaveTheResultUnchanged) {
+  Process& w1 = system_->AddWorker("w1");
+  Process& w2 = system_->AddWorker("w2");
+  const planner::PlannerConfig config = LongConfig();
+  const std::string id = "mug-faults";
+  client_->Submit(MakeJob(id, "mug", config));
+  ASSERT_TRUE(WaitForProgress(*client_, id, 300)) << "the job never got going";
+  w1.Kill();  // kill -9 mid-job: its batches in hand are lost
+  system_->AddWorker("w3");  // starts after the job began
+  w2.Signal(SIGSTOP);  // frozen past its lease (1 s), the worker timeout (3 s) and its deadlines
+  std::this_thread::sleep_for(7s);
+  w2.Signal(SIGCONT);  // comes back and answers its old batches late: duplicates
+  std::string failure;
+  const auto set = client_->Wait(id, &failure);
+  ASSERT_TRUE(set) << failure;
+  ExpectEqualsPlan(*set, "mug", config);
+  const auto counts = client_->WorkerCounts();
+  ASSERT_EQ(counts.count("w3"), 1u);
+  EXPECT_GT(counts.at("w3"), 0u) << "the late worker took no work";
+  const std::string log = system_->Service("candidates").LogText();
+  EXPECT_NE(log.find("reassigned"), std::string::npos) << "no batch was reassigned";
+}
+
+TEST_F(PipelineProcessesTest, CandidatesAndDecomposerKilledAndRestartedMidJobLeaveTheResultUnchanged) {
+  system_->AddWorker("w1");
+  system_->AddWorker("w2");
+  const planner::PlannerConfig config = LongConfig();
+  const std::string id = "mug-restarts";
+  client_->Submit(MakeJob(id, "mug", config));
+  ASSERT_TRUE(WaitForProgress(*client_, id, 300)) << "the job never got going";
+  system_->Service("candidates").Restart();  // kill -9, then a fresh process: the plan starts over
+  system_->Service("decomposer").Restart();
+  std::string failure;
+  const auto set = client_->Wait(id, &failure);
+  ASSERT_TRUE(set) << failure;
+  ExpectEqualsPlan(*set, "mug", config);
+}
+
+TEST_F(PipelineProcessesTest, RankerKilledMidJobEndsTheJobWithAReasonNotAHang) {
+  system_->AddWorker("w1");
+  system_->AddWorker("w2");
+  const planner::PlannerConfig config = LongConfig();
+  const std::string id = "mug-ranker";
+  client_->Submit(MakeJob(id, "mug", config));
+  ASSERT_TRUE(WaitForProgress(*client_, id, 300)) << "the job never got going";
+  system_->Service("ranker").Restart();
+  std::string failure;
+  const auto set = client_->Wait(id, &failure);
+  if (set) {
+    ExpectEqualsPlan(*set, "mug", config);
+  } else {
+    EXPECT_NE(failure.find("never reached the ranker"), std::string::npos) << failure;
+  }
+}
+
+// A request built as any DDS application could, with one thing wrong.
+struct BadRequest {
+  std::string name;
+  std::function<void(messages::Job&)> spoil;
+  std::string expected;  // in the FAILED message
+};
+
+TEST_F(PipelineProcessesTest, BadRequestsFailNamingTheFieldAndTheNextJobSucceeds) {
+  system_->AddWorker("w1");
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<BadRequest> bad = {
+      {"nan", [&](messages::Job& j) { j.mesh.vertices[3].y() = nan; }, "JobRequest.mesh.vertices"},
+      {"huge", [](messages::Job& j) { j.mesh.vertices[0].x() = 1e9; }, "JobRequest.mesh.vertices"},
+      {"index", [](messages::Job& j) { j.mesh.triangles[2][1] = 1u << 30; }, "JobRequest.mesh.triangles"},
+      {"empty", [](messages::Job& j) { j.mesh.triangles.clear(); }, "triangle"},
+      {"hand", [](messages::Job& j) { j.hand = "no-such-hand"; }, "JobRequest.hand"},
+      {"leaves", [](messages::Job& j) { j.config.decomposition.leaves = 0; }, "leaves"},
+      {"threshold", [](messages::Job& j) { j.config.threshold = -1.0; }, "threshold"},
+  };
+  for (const BadRequest& b : bad) {
+    messages::Job job = MakeJob("bad-" + b.name, "box", Config(planner::Mode::kGreedy));
+    b.spoil(job);
+    client_->Submit(job);
+  }
+  for (const BadRequest& b : bad) {
+    SCOPED_TRACE(b.name);
+    std::string failure;
+    EXPECT_FALSE(client_->Wait("bad-" + b.name, &failure, 60s));
+    EXPECT_NE(failure.find(b.expected), std::string::npos) << failure;
+  }
+  const planner::PlannerConfig config = Config(planner::Mode::kGreedy);
+  client_->Submit(MakeJob("good", "box", config));
+  std::string failure;
+  const auto set = client_->Wait("good", &failure);
+  ASSERT_TRUE(set) << failure;
+  ExpectEqualsPlan(*set, "box", config);
+  for (const char* service : {"decomposer", "candidates", "ranker"}) {
+    EXPECT_TRUE(system_->Service(service).running()) << service << " died";
+  }
+}
+
+// Resident memory of a process, kB (VmRSS), 0 if unknown.
+std::size_t RssKb(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string key;
+  while (in >> key) {
+    if (key == "VmRSS:") {
+      std::size_t kb = 0;
+      in >> kb;
+      return kb;
+    }
+    in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return 0;
+}
+
+TEST_F(PipelineProcessesTest, TwentyJobsSubmittedAtOnceAllFinish) {
+  system_->AddWorker("w1");
+  system_->AddWorker("w2");
+  const std::vector<std::string> objects = {"box", "sphere", "cylinder", "mug"};
+  std::vector<std::string> ids;
+  for (int k = 0; k < 20; ++k) {
+    const std::string object = objects[static_cast<std::size_t>(k) % objects.size()];
+    ids.push_back("many-" + std::to_string(k) + "-" + object);
+    client_->Submit(MakeJob(ids.back(), object, Config(planner::Mode::kGreedy)));
+  }
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    SCOPED_TRACE(ids[k]);
+    std::string failure;
+    const auto set = client_->Wait(ids[k], &failure);
+    ASSERT_TRUE(set) << failure;
+    if (k < objects.size()) ExpectEqualsPlan(*set, objects[k], Config(planner::Mode::kGreedy));
+  }
+  // Finished jobs are let go: no service holds hundreds of MB after twenty of them.
+  for (const char* service : {"decomposer", "candidates", "ranker", "w1", "w2"}) {
+    const std::size_t rss = RssKb(system_->Service(service).pid());
+    std::cerr << service << " VmRSS " << rss << " kB\n";
+    EXPECT_LT(rss, 400u * 1024u) << service;
   }
 }
 
