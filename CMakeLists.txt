@@ -31,6 +31,7 @@ find_package(CLI11 REQUIRED)
 add_subdirectory(idl)
 add_subdirectory(common)
 add_subdirectory(services)
+add_subdirectory(examples)
 add_subdirectory(bench)
 
 # --- install: cmake --install build --prefix P ------------------------------------------

@@ -6,3 +6,4 @@ add_dependencies(pipeline_processes_test dtgrasp-decomposer dtgrasp-candidates d
 # Six scenarios of real processes, about 2.5 minutes in all; the timeout only turns a
 # hang into a failure.
 set_tests_properties(pipeline_processes_test PROPERTIES TIMEOUT 1500)
+add_dependencies(pipeline_processes_test submit_job dtgrasp)

@@ -424,5 +424,32 @@ TEST_F(PipelineProcessesTest, TwentyJobsSubmittedAtOnceAllFinish) {
   }
 }
 
+// examples/submit_job.c: a C program built on the generated types and Cyclone's C API
+// alone submits a mesh file and prints the GraspSet, which this process receives too.
+TEST_F(PipelineProcessesTest, TheCExampleRoundTrips) {
+  system_->AddWorker("w1");
+  const std::filesystem::path obj = dir_ / "box.obj";
+  Process make({(std::filesystem::path(DTGRASP_BINARY_DIR) / "services/cli/dtgrasp").string(), "make-object", "box",
+                "-o", obj.string()},
+               dir_ / "make-object.log");
+  ASSERT_EQ(make.WaitExit(60s), 0) << make.LogText();
+  Process example({(std::filesystem::path(DTGRASP_BINARY_DIR) / "examples/submit_job").string(), obj.string(),
+                   "c-example", "240", std::to_string(domain_)},
+                  dir_ / "submit_job.log");
+  const int status = example.WaitExit(300s);
+  const std::string out = example.LogText();
+  ASSERT_EQ(status, 0) << out;
+  EXPECT_NE(out.find("submitted c-example"), std::string::npos) << out;
+  EXPECT_NE(out.find("grasp set: done"), std::string::npos) << out;
+  std::string failure;
+  const auto set = client_->Wait("c-example", &failure, 10s);
+  ASSERT_TRUE(set) << failure;
+  ASSERT_FALSE(set->grasps.empty());
+  char line[128];
+  std::snprintf(line, sizeof line, "grasp 1: epsilon %.6f candidate %d/%d/%d", set->grasps[0].epsilon,
+                set->grasps[0].id.node, set->grasps[0].id.point, set->grasps[0].id.orientation);
+  EXPECT_NE(out.find(line), std::string::npos) << "expected \"" << line << "\" in\n" << out;
+}
+
 }  // namespace
 }  // namespace dtgrasp::testing

@@ -68,6 +68,15 @@ class Process {
     Reap(true);
     return status_;
   }
+  /// Waits up to `timeout` for the process to exit; its wait status, or -1 if it still runs.
+  int WaitExit(std::chrono::milliseconds timeout) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (Reap(false)) {
+      if (std::chrono::steady_clock::now() >= until) return -1;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return status_;
+  }
   /// kill -9 and reap.
   void Kill() {
     if (pid_ <= 0) return;
