@@ -309,5 +309,23 @@ TEST_F(PipelineProcessesTest, TheCExampleRoundTrips) {
   EXPECT_NE(out.find(line), std::string::npos) << "expected \"" << line << "\" in\n" << out;
 }
 
+TEST_F(PipelineProcessesTest, EveryServiceExitsCleanlyOnSigtermAndSigint) {
+  system_->AddWorker("w1");
+  system_->AddWorker("w2");
+  const planner::PlannerConfig config = Config(planner::Mode::kGreedy);
+  client_->Submit(MakeJob("before-stop", "box", config));
+  std::string failure;
+  ASSERT_TRUE(client_->Wait("before-stop", &failure)) << failure;
+  system_->Service("w2").Signal(SIGINT);
+  EXPECT_EQ(system_->Service("w2").WaitExit(10s), 0) << system_->Service("w2").LogText();
+  for (const char* name : {"decomposer", "candidates", "ranker", "w1"}) {
+    SCOPED_TRACE(name);
+    Process& p = system_->Service(name);
+    const int status = p.Stop(10000ms);  // SIGTERM; SIGKILL only after 10 s
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "wait status " << status << "\n" << p.LogText();
+    EXPECT_NE(p.LogText().find("stopping on signal"), std::string::npos) << p.LogText();
+  }
+}
+
 }  // namespace
 }  // namespace dtgrasp::testing
