@@ -287,11 +287,11 @@ TEST_F(PipelineProcessesTest, TwentyJobsSubmittedAtOnceAllFinish) {
 TEST_F(PipelineProcessesTest, TheCExampleRoundTrips) {
   system_->AddWorker("w1");
   const std::filesystem::path obj = dir_ / "box.obj";
-  Process make({(std::filesystem::path(DTGRASP_BINARY_DIR) / "services/cli/dtgrasp").string(), "make-object", "box",
+  Process make({BuildBinary({"services", "cli", "dtgrasp"}).string(), "make-object", "box",
                 "-o", obj.string()},
                dir_ / "make-object.log");
   ASSERT_EQ(make.WaitExit(60s), 0) << make.LogText();
-  Process example({(std::filesystem::path(DTGRASP_BINARY_DIR) / "examples/submit_job").string(), obj.string(),
+  Process example({BuildBinary({"examples", "submit_job"}).string(), obj.string(),
                    "c-example", "240", std::to_string(domain_)},
                   dir_ / "submit_job.log");
   const int status = example.WaitExit(300s);

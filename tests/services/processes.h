@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <iterator>
 #include <sstream>
 #include <stdexcept>
@@ -27,6 +28,13 @@ namespace dtgrasp::testing {
 /// The build tree's service binary `name` (e.g. "decomposer" -> .../dtgrasp-decomposer).
 inline std::filesystem::path ServiceBinary(const std::string& name) {
   return std::filesystem::path(DTGRASP_BINARY_DIR) / "services" / name / ("dtgrasp-" + name);
+}
+
+/// A build-tree binary outside services/<name>/: BuildBinary({"examples", "submit_job"}).
+inline std::filesystem::path BuildBinary(std::initializer_list<const char*> parts) {
+  std::filesystem::path path(DTGRASP_BINARY_DIR);
+  for (const char* part : parts) path /= part;
+  return path;
 }
 
 class Process {
