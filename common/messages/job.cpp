@@ -245,7 +245,7 @@ JobStatus DecodeJobStatus(const dtgrasp_msg_JobStatus& m) {
 dtgrasp_msg_JobControl Encode(const JobControl& c) {
   dtgrasp_msg_JobControl m{};
   SetString(m.job_id, c.job_id, "JobControl.job_id");
-  m.command = dtgrasp_msg_JOB_CANCEL;
+  m.command = c.command == JobCommand::kReplay ? dtgrasp_msg_JOB_REPLAY : dtgrasp_msg_JOB_CANCEL;
   SetString(m.reason, c.reason, "JobControl.reason");
   m.stamp_us = c.stamp_us;
   return m;
@@ -254,7 +254,7 @@ dtgrasp_msg_JobControl Encode(const JobControl& c) {
 JobControl DecodeJobControl(const dtgrasp_msg_JobControl& m) {
   JobControl c;
   c.job_id = internal::String(m.job_id, "JobControl.job_id", true);
-  c.command = internal::Enum<JobCommand>(m.command, 1, "JobControl.command");
+  c.command = internal::Enum<JobCommand>(m.command, 2, "JobControl.command");
   c.reason = internal::String(m.reason, "JobControl.reason", false);
   c.stamp_us = m.stamp_us;
   return c;

@@ -115,7 +115,7 @@ class JobStatusOut {
 /// Throws BadSample (empty job_id, state out of range, non-finite numbers).
 JobStatus DecodeJobStatus(const dtgrasp_msg_JobStatus& sample);
 
-enum class JobCommand { kCancel };
+enum class JobCommand { kCancel, kReplay };
 
 struct JobControl {
   std::string job_id;

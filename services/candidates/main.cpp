@@ -9,7 +9,8 @@
 // the batch goes to another worker. Results are counted once per candidate; when a round
 // completes, the greedy decision is taken and the next round dispatched. After each
 // change the job's PlanRounds is published for the ranker and monitors. A cancel
-// (JobControl) or another service's FAILED stops the job.
+// (JobControl) or another service's FAILED stops the job; a replay (JobControl, from a
+// ranker that lost results) plans it again from its first round.
 
 #include <CLI/CLI.hpp>
 
@@ -84,7 +85,7 @@ class Candidates {
     StartReady(now);
     TakeWorkers(now);
     TakeResults(now);
-    TakeControl();
+    TakeControl(now);
   }
 
   /// Takes back what is due and hands out batches; returns the time until the next
@@ -119,6 +120,12 @@ class Candidates {
   }
 
  private:
+  // What a job was started with, kept until its status is final (for a replay).
+  struct Plan {
+    superquadric::DecompositionTree tree;
+    planner::PlannerConfig config;
+    hand::GraspSettings settings;
+  };
   struct Pending {
     std::optional<messages::Job> job;
     std::optional<messages::TreeMessage> tree;
@@ -163,7 +170,9 @@ class Candidates {
       it = pending_.erase(it);
       try {
         const hand::HandModel hand = hand::HandModel::Load(hand::HandConfigPath(p.job->hand));
-        coordinator_.StartJob(id, std::move(p.tree->tree), p.job->config, hand.settings(), now);
+        Plan& plan = plans_[id];
+        plan = Plan{std::move(p.tree->tree), p.job->config, hand.settings()};
+        coordinator_.StartJob(id, plan.tree, plan.config, plan.settings, now);
       } catch (const std::exception& e) {
         Fail(id, e.what());
         continue;
@@ -238,23 +247,61 @@ class Candidates {
     }
   }
 
-  void TakeControl() {
+  // The ranker lost results (it was restarted): plan the job again from its first round.
+  // Results are deterministic, so it ends with the same grasps; duplicates are harmless.
+  void Replay(const messages::JobControl& control, Clock::time_point now) {
+    const std::string& id = control.job_id;
+    auto& last = replayed_[id];
+    if (last == control.stamp_us) return;  // the same request again
+    last = control.stamp_us;
+    const auto plan = plans_.find(id);
+    if (plan == plans_.end()) {
+      service::Log(kName, id, "replay ignored: the job is not known or is final");
+      return;
+    }
+    coordinator_.CancelJob(id);
+    finished_.erase(id);
+    try {
+      coordinator_.StartJob(id, plan->second.tree, plan->second.config, plan->second.settings, now);
+    } catch (const std::exception& e) {
+      Fail(id, e.what());
+      return;
+    }
+    service::Log(kName, id, "replaying from round 1: " + control.reason);
+    PublishRounds(id);
+  }
+
+  void TakeControl(Clock::time_point now) {
     for (auto loan = control_.Take(4); !loan.empty(); loan = control_.Take(4)) {
       for (std::size_t i = 0; i < loan.size(); ++i) {
         if (!loan.info(i).valid_data) continue;
-        const std::string id(transport::GetString(loan[i].job_id));
-        if (finished_.count(id) > 0) continue;
+        messages::JobControl control;
+        try {
+          control = messages::DecodeJobControl(loan[i]);
+        } catch (const std::exception& e) {
+          service::Log(kName, std::string(transport::GetString(loan[i].job_id)), std::string("control ignored: ") + e.what());
+          continue;
+        }
+        const std::string& id = control.job_id;
+        if (control.command == messages::JobCommand::kReplay) {
+          Replay(control, now);
+          continue;
+        }
+        if (finished_.count(id) > 0 && !coordinator_.HasJob(id)) continue;
         pending_.erase(id);
+        plans_.erase(id);
         coordinator_.CancelJob(id);
         finished_.insert(id);
-        Publish(id, messages::JobState::kCancelled, "cancelled: " + std::string(transport::GetString(loan[i].reason)));
+        Publish(id, messages::JobState::kCancelled, "cancelled: " + control.reason);
         service::Log(kName, id, "cancelled");
       }
     }
     for (auto loan = statuses_.Take(16); !loan.empty(); loan = statuses_.Take(16)) {
       for (std::size_t i = 0; i < loan.size(); ++i) {
-        if (!loan.info(i).valid_data || !Final(loan[i].state) || loan[i].state == dtgrasp_msg_JOB_DONE) continue;
+        if (!loan.info(i).valid_data || !Final(loan[i].state)) continue;
         const std::string id(transport::GetString(loan[i].job_id));
+        plans_.erase(id);  // final: no replay can come
+        if (loan[i].state == dtgrasp_msg_JOB_DONE) continue;
         pending_.erase(id);
         if (coordinator_.CancelJob(id)) service::Log(kName, id, "stopped: the job failed elsewhere");
         finished_.insert(id);
@@ -287,6 +334,7 @@ class Candidates {
     coordinator_.RemoveJob(id);
     finished_.insert(id);
     last_rounds_.erase(id);
+    // plans_ keeps the job until its status is final: the ranker may still ask a replay.
   }
 
   void Publish(const std::string& id, messages::JobState state, const std::string& message) {
@@ -301,6 +349,7 @@ class Candidates {
   void Fail(const std::string& id, const std::string& message) {
     service::Log(kName, id, "failed: " + message);
     pending_.erase(id);
+    plans_.erase(id);
     coordinator_.CancelJob(id);
     finished_.insert(id);
     Publish(id, messages::JobState::kFailed, message);
@@ -319,6 +368,8 @@ class Candidates {
   transport::Writer<dtgrasp_msg_JobStatus> status_;
   std::map<std::string, std::unique_ptr<transport::Writer<dtgrasp_msg_WorkAssignment>>> writers_;
   std::map<std::string, Pending> pending_;
+  std::map<std::string, Plan> plans_;
+  std::map<std::string, std::int64_t> replayed_;  // stamp of the last replay handled
   std::set<std::string> finished_;
   std::map<std::string, Clock::time_point> last_rounds_;
 };

@@ -8,9 +8,11 @@
 // writes the same archive as `dtgrasp plan -o` (DIR/<job>/grasps.json, grasps.pb) and
 // publishes the GraspSet and JobStatus DONE.
 //
-// Not yet: a ranker restarted mid-job has lost the results it had; such a job fails with
-// a status that says so (results missing long after their round completed) instead of
-// hanging. Finished jobs are not republished after a restart.
+// A ranker restarted mid-job has lost the results it had: when results of rounds the
+// candidates service reports complete stay missing, it asks a replay (JobControl), and
+// the job is planned again from its first round — the same grasps, since results are
+// deterministic. Not yet: finished jobs are not republished after a restart (their
+// archives are on disk).
 
 #include <CLI/CLI.hpp>
 
@@ -43,8 +45,10 @@ namespace {
 constexpr std::string_view kName = "ranker";
 using Clock = std::chrono::steady_clock;
 constexpr auto kStatusPeriod = std::chrono::milliseconds(500);
-// Results still missing this long after the report of their round completing are lost.
-constexpr auto kMissingGrace = std::chrono::seconds(20);
+// Results still missing this long after the report of their round completing are lost:
+// the job is replayed (planned again from round 1), at most kMaxReplays times.
+constexpr auto kMissingGrace = std::chrono::seconds(10);
+constexpr int kMaxReplays = 2;
 
 struct Options {
   std::string results = "results";
@@ -66,6 +70,7 @@ class Ranker {
         results_(participant, topics_.sim_results, transport::qos::Results()),
         statuses_(participant, topics_.job_status, transport::qos::Status()),
         status_(participant, topics_.job_status, transport::qos::Status()),
+        control_(participant, topics_.job_control, transport::qos::State()),
         grasps_(participant, topics_.grasp_set, transport::qos::State()) {}
 
   void AttachTo(transport::Waitset& waitset) {
@@ -164,9 +169,24 @@ class Ranker {
     }
     for (const std::string& id : ready) Finish(id);
     for (const std::string& id : lost) {
+      Job& job = jobs_.at(id);
       const std::size_t missing = collector_.Progress(id)->missing;
-      Fail(id, std::to_string(missing) + " results of completed rounds never reached the ranker (was it restarted "
-                                         "mid-job?): submit the job again");
+      if (job.replays >= kMaxReplays) {
+        Fail(id, std::to_string(missing) + " results of completed rounds never reached the ranker, also after " +
+                     std::to_string(kMaxReplays) + " replays: submit the job again");
+        continue;
+      }
+      ++job.replays;
+      collector_.Reset(id);
+      job.rounds.reset();
+      job.report_changed = Clock::now();
+      messages::JobControl replay;
+      replay.job_id = id;
+      replay.command = messages::JobCommand::kReplay;
+      replay.reason = std::to_string(missing) + " results of completed rounds never reached the ranker (restarted?)";
+      replay.stamp_us = service::NowMicros();
+      control_.Write(messages::Encode(replay));
+      service::Log(kName, id, "asked a replay: " + replay.reason);
     }
   }
 
@@ -178,6 +198,7 @@ class Ranker {
     Clock::time_point report_changed = Clock::now();
     Clock::time_point last_status{};
     double evaluation_seconds = 0.0;
+    int replays = 0;
   };
 
   void Write(const messages::JobStatus& status) { status_.Write(messages::JobStatusOut(status).sample()); }
@@ -290,6 +311,7 @@ class Ranker {
   transport::Reader<dtgrasp_msg_SimResults> results_;
   transport::Reader<dtgrasp_msg_JobStatus> statuses_;
   transport::Writer<dtgrasp_msg_JobStatus> status_;
+  transport::Writer<dtgrasp_msg_JobControl> control_;
   transport::Writer<dtgrasp_msg_GraspSet> grasps_;
   std::map<std::string, Job> jobs_;
   std::set<std::string> finished_;

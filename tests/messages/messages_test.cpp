@@ -259,9 +259,14 @@ TEST(JobControlTest, RoundTrips) {
   EXPECT_EQ(back.command, c.command);
   EXPECT_EQ(back.reason, c.reason);
   EXPECT_EQ(back.stamp_us, c.stamp_us);
+  const JobControl replay{"job-3", JobCommand::kReplay, "results lost", 10};
+  EXPECT_EQ(DecodeJobControl(Encode(replay)).command, JobCommand::kReplay);
   dtgrasp_msg_JobControl bad = Encode(c);
   bad.job_id[0] = '\0';
   DTGRASP_EXPECT_THROWS_MESSAGE(DecodeJobControl(bad), BadSample, "JobControl.job_id = '' is empty");
+  bad = Encode(c);
+  bad.command = static_cast<dtgrasp_msg_JobCommand>(2);
+  DTGRASP_EXPECT_THROWS_MESSAGE(DecodeJobControl(bad), BadSample, "JobControl.command = 2");
 }
 
 // One real plan on the box, shared by the tests below: a tree, candidates, simulated
