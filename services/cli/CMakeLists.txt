@@ -1,3 +1,12 @@
+# What the pipeline commands show and decide, as pure functions (tables, the monitor's
+# frame, JSON, the restart policy of `up`): tested without DDS or processes.
+add_library(dtgrasp_cli_views STATIC
+  views.cpp
+  supervise.cpp
+)
+target_include_directories(dtgrasp_cli_views PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dtgrasp_cli_views PUBLIC dtgrasp::messages)
+
 # dtgrasp: the command-line front end (one binary, subcommands).
 add_executable(dtgrasp
   main.cpp

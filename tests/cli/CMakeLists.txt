@@ -1,3 +1,5 @@
 dtgrasp_add_test(NAME cli_test SOURCES cli_test.cpp LIBS dtgrasp::geometry dtgrasp::objects dtgrasp::archive dtgrasp::cache)
 target_compile_definitions(cli_test PRIVATE DTGRASP_CLI="$<TARGET_FILE:dtgrasp>")
 add_dependencies(cli_test dtgrasp)
+# The pipeline commands' views and `up`'s restart policy, without DDS or processes.
+dtgrasp_add_test(NAME cli_views_test SOURCES views_test.cpp LIBS dtgrasp_cli_views)
