@@ -18,8 +18,13 @@ add_executable(dtgrasp
   plan_options.cpp
   grasp_table.cpp
   plan.cpp
+  pipeline_client.cpp
+  pipeline_result.cpp
+  submit.cpp
+  jobs.cpp
+  monitor.cpp
 )
-target_link_libraries(dtgrasp PRIVATE dtgrasp::geometry dtgrasp::objects dtgrasp::archive dtgrasp::cache dtgrasp::superquadric dtgrasp::quality dtgrasp::sim dtgrasp::planner dtgrasp::hand dtgrasp::messages CLI11::CLI11 Threads::Threads)
+target_link_libraries(dtgrasp PRIVATE dtgrasp_cli_views dtgrasp::geometry dtgrasp::objects dtgrasp::archive dtgrasp::cache dtgrasp::superquadric dtgrasp::quality dtgrasp::sim dtgrasp::planner dtgrasp::hand dtgrasp::messages dtgrasp::service CLI11::CLI11 Threads::Threads)
 
 include(GNUInstallDirs)
 install(TARGETS dtgrasp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -18,11 +18,19 @@ int main(int argc, char** argv) {
   dtgrasp::cli::RegisterQuality(app);
   dtgrasp::cli::RegisterEvaluate(app);
   dtgrasp::cli::RegisterPlan(app);
+  dtgrasp::cli::RegisterSubmit(app);
+  dtgrasp::cli::RegisterStatus(app);
+  dtgrasp::cli::RegisterResult(app);
+  dtgrasp::cli::RegisterCancel(app);
+  dtgrasp::cli::RegisterWorkers(app);
+  dtgrasp::cli::RegisterMonitor(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
+  } catch (const dtgrasp::cli::ExitCode& e) {
+    return e.code;
   } catch (const std::exception& e) {
     std::cerr << "dtgrasp: error: " << e.what() << "\n";
     return 1;
