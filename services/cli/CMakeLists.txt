@@ -23,6 +23,7 @@ add_executable(dtgrasp
   submit.cpp
   jobs.cpp
   monitor.cpp
+  up.cpp
 )
 target_link_libraries(dtgrasp PRIVATE dtgrasp_cli_views dtgrasp::geometry dtgrasp::objects dtgrasp::archive dtgrasp::cache dtgrasp::superquadric dtgrasp::quality dtgrasp::sim dtgrasp::planner dtgrasp::hand dtgrasp::messages dtgrasp::service CLI11::CLI11 Threads::Threads)
 

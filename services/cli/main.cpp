@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   dtgrasp::cli::RegisterCancel(app);
   dtgrasp::cli::RegisterWorkers(app);
   dtgrasp::cli::RegisterMonitor(app);
+  dtgrasp::cli::RegisterUp(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
