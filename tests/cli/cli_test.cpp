@@ -33,7 +33,8 @@ std::size_t Lines(const std::string& s) { return static_cast<std::size_t>(std::c
 TEST(CliTest, HelpOnEverySubcommand) {
   const auto top = RunCommand(kCli + " --help");
   EXPECT_EQ(top.exit_code, 0);
-  for (const char* sub : {"inspect", "make-object", "decompose", "evaluate", "quality", "plan"}) {
+  for (const char* sub : {"inspect", "make-object", "decompose", "evaluate", "quality", "plan", "submit", "status",
+                          "result", "cancel", "workers", "monitor", "up"}) {
     EXPECT_NE(top.out.find(sub), std::string::npos) << sub;
     const auto r = RunCommand(kCli + " " + sub + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
@@ -216,6 +217,46 @@ TEST(CliTest, PlanWritesRankedGraspsThatEvaluateReproduces) {
   }
   std::ofstream(dir / "empty.obj") << "";
   EXPECT_EQ(RunCommand(kCli + " plan " + Quote((dir / "empty.obj").string())).exit_code, 1);
+}
+
+// The pipeline commands check their arguments, the mesh and the config before they touch
+// DDS (these runs create no participant): usage errors exit 2, bad values 1, one line.
+TEST(CliTest, PipelineCommandsRefuseBadArgumentsBeforeAnyDds) {
+  TempDir dir;
+  const fs::path mesh = dir / "box.stl";
+  ASSERT_EQ(RunCommand(kCli + " make-object box -o " + Quote(mesh.string())).exit_code, 0);
+  const std::string submit = kCli + " submit " + Quote(mesh.string());
+  for (const std::string& usage :
+       {submit + " -o " + Quote((dir / "out").string()), submit + " --timeout 0", submit + " --budget -1",
+        kCli + " up --workers 99", kCli + " monitor --interval 0", kCli + " status --domain 999", kCli + " result",
+        kCli + " cancel", kCli + " workers extra"}) {
+    const auto r = RunCommand(usage);
+    EXPECT_EQ(r.exit_code, 2) << usage << ": " << r.err;
+  }
+  const auto leaves = RunCommand(submit + " --leaves 0");
+  EXPECT_EQ(leaves.exit_code, 1) << leaves.err;
+  EXPECT_EQ(Lines(leaves.err), 1u) << leaves.err;
+  EXPECT_NE(leaves.err.find("leaves = 0 is out of range [1, 64]"), std::string::npos) << leaves.err;
+  const auto long_id = RunCommand(submit + " --id " + std::string(65, 'x'));
+  EXPECT_EQ(long_id.exit_code, 1) << long_id.err;
+  EXPECT_NE(long_id.err.find(": 65 characters, at most 64"), std::string::npos) << long_id.err;
+  const auto hand = RunCommand(submit + " --hand no_such_hand");
+  EXPECT_EQ(hand.exit_code, 1) << hand.err;
+  EXPECT_NE(hand.err.find("no_such_hand"), std::string::npos) << hand.err;
+  const fs::path huge = dir / "huge.stl";
+  {
+    geometry::TriangleMesh m = objects::MakeObject("box");
+    geometry::Transform(m, Eigen::Affine3d(Eigen::Scaling(100.0)));
+    geometry::SaveMesh(m, huge);
+  }
+  const auto refused = RunCommand(kCli + " submit " + Quote(huge.string()));
+  EXPECT_EQ(refused.exit_code, 1) << refused.err;
+  EXPECT_NE(refused.err.find(": submit refuses it (--force plans anyway)"), std::string::npos) << refused.err;
+  const auto missing = RunCommand("DTGRASP_BIN_DIR=" + Quote((dir / "nowhere").string()) + " " + kCli + " up");
+  EXPECT_EQ(missing.exit_code, 1) << missing.err;
+  EXPECT_EQ(missing.err, "dtgrasp: error: cannot find the service dtgrasp-decomposer (looked for " +
+                             (dir / "nowhere" / "dtgrasp-decomposer").string() +
+                             "): set DTGRASP_BIN_DIR to the folder that holds it\n");
 }
 
 // A procedural object scaled, as a file read in the wrong unit makes it (the box: 6 x 9 x
