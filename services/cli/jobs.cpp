@@ -153,8 +153,8 @@ void RegisterCancel(CLI::App& app) {
       return;
     }
     if (Finished(latest.state)) {
-      throw std::runtime_error("job " + opts->job + " ended " + std::string(messages::ToString(latest.state)) +
-                               " before the cancel took effect");
+      throw std::runtime_error("job " + opts->job + " finished (" + std::string(messages::ToString(latest.state)) +
+                               ") before the cancel took effect");
     }
     throw std::runtime_error("cancel of job " + opts->job + " sent, not confirmed within " + Number(opts->timeout) +
                              " s (its status: " + std::string(messages::ToString(latest.state)) + ")");

@@ -45,19 +45,25 @@ struct Table {
   std::vector<std::size_t> max_width;
   std::vector<std::vector<std::string>> rows;
 
-  /// Limits columns `shrink` (truncated, at least 8 wide each, sharing the room evenly)
-  /// so that a line is at most `width` columns when the other columns allow it.
-  void Fit(const std::vector<std::size_t>& shrink, std::size_t width) {
-    std::size_t fixed = header.size() - 1;  // separators
-    for (std::size_t c = 0; c < header.size(); ++c) {
-      if (std::find(shrink.begin(), shrink.end(), c) != shrink.end()) continue;
+  /// Limits columns `shrink` (truncated, at least 8 wide each) so that a line is at most
+  /// `width` columns when the other columns allow it: the room the others leave goes to
+  /// the narrowest first, each taking what it needs up to an even share of what is left.
+  void Fit(std::vector<std::size_t> shrink, std::size_t width) {
+    const auto natural = [&](std::size_t c) {
       std::size_t w = DisplayWidth(header[c]);
       for (const auto& row : rows) w = std::max(w, DisplayWidth(row[c]));
-      fixed += w;
+      return w;
+    };
+    std::size_t fixed = header.size() - 1;  // separators
+    for (std::size_t c = 0; c < header.size(); ++c) {
+      if (std::find(shrink.begin(), shrink.end(), c) == shrink.end()) fixed += natural(c);
     }
-    const std::size_t room = width > fixed ? width - fixed : 0;
+    std::size_t room = width > fixed ? width - fixed : 0;
+    std::sort(shrink.begin(), shrink.end(), [&](std::size_t a, std::size_t b) { return natural(a) < natural(b); });
     for (std::size_t i = 0; i < shrink.size(); ++i) {
-      max_width[shrink[i]] = std::max<std::size_t>(8, room / shrink.size() + (i < room % shrink.size() ? 1 : 0));
+      const std::size_t w = std::max<std::size_t>(8, std::min(natural(shrink[i]), room / (shrink.size() - i)));
+      max_width[shrink[i]] = w;
+      room = room > w ? room - w : 0;
     }
   }
 

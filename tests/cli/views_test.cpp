@@ -107,6 +107,13 @@ TEST(ViewsTest, MonitorFitsEightyColumnsAndTruncatesIds) {
   EXPECT_LT(frame.find("simulating"), frame.find("done-job")) << frame;
   EXPECT_NE(frame.find("idle"), std::string::npos) << frame;
   EXPECT_EQ(frame.find("no dtgrasp service seen"), std::string::npos) << frame;
+  // A short worker id leaves its room to the job column: a 29-character job id fits.
+  MonitorSnapshot room;
+  room.now_us = kNow;
+  room.services_seen = true;
+  room.workers.push_back(Worker("w1", "vm-16758-20261216T222147-100f"));
+  EXPECT_NE(RenderMonitor(room, 80).find("vm-16758-20261216T222147-100f"), std::string::npos)
+      << RenderMonitor(room, 80);
 
   MonitorSnapshot empty;
   empty.now_us = kNow;
