@@ -68,6 +68,13 @@ class Process {
     Reap(true);
     return status_;
   }
+  /// Waits for the process to end by itself; returns its exit code (128 + the signal when
+  /// a signal ended it, -1 when it never ran).
+  int Wait() {
+    Reap(true);
+    if (status_ == -1) return -1;
+    return WIFEXITED(status_) ? WEXITSTATUS(status_) : 128 + WTERMSIG(status_);
+  }
   /// kill -9 and reap.
   void Kill() {
     if (pid_ <= 0) return;
