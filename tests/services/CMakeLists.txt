@@ -3,3 +3,10 @@
 dtgrasp_add_test(NAME pipeline_processes_test SOURCES pipeline_processes_test.cpp
   LIBS dtgrasp::messages dtgrasp::service dtgrasp::planner dtgrasp::objects DDS)
 add_dependencies(pipeline_processes_test dtgrasp-decomposer dtgrasp-candidates dtgrasp-sim-worker dtgrasp-ranker)
+
+# Two "hosts" (network namespaces joined by a veth pair) on config/cyclonedds-network.xml:
+# workers on the far host are lost when its link goes down and rejoin when it comes up.
+# Needs root (skipped otherwise).
+dtgrasp_add_test(NAME two_hosts_test SOURCES two_hosts_test.cpp
+  LIBS dtgrasp::messages dtgrasp::service dtgrasp::planner dtgrasp::objects DDS)
+add_dependencies(two_hosts_test dtgrasp-decomposer dtgrasp-candidates dtgrasp-sim-worker dtgrasp-ranker)
