@@ -20,7 +20,7 @@
 #include "planner/planner.h"
 #include "sim/sim.h"
 #include "superquadric/decomposition.h"
-#include "system.h"
+#include "pipeline.h"
 
 namespace dtgrasp::testing {
 namespace {
@@ -36,7 +36,7 @@ planner::PlannerConfig BenchConfig(double spacing) {
   return c;
 }
 
-messages::Job MakeJob(const std::string& id, const geometry::TriangleMesh& mesh, const planner::PlannerConfig& c) {
+messages::Job MakeMeshJob(const std::string& id, const geometry::TriangleMesh& mesh, const planner::PlannerConfig& c) {
   messages::Job job;
   job.job_id = id;
   job.source = "bench";
@@ -132,7 +132,7 @@ int Bench(bool quick) {
       for (int w = 1; w <= 2; ++w) {
         system.AddWorker("w" + std::to_string(w));
         std::this_thread::sleep_for(1s);  // joined before the job starts
-        rates[w - 1] = PipelineRate(client, rounds, MakeJob(object + "-" + std::to_string(w), mesh, c), &sims);
+        rates[w - 1] = PipelineRate(client, rounds, MakeMeshJob(object + "-" + std::to_string(w), mesh, c), &sims);
       }
     }
     const double overhead = rates[0] / plan_rate, scale = rates[1] / rates[0];
@@ -162,7 +162,7 @@ int Bench(bool quick) {
     service::Topics topics(participant);
     transport::Writer<dtgrasp_msg_JobRequest> writer(participant, topics.job_request, transport::qos::Jobs());
     writer.WaitForReaders(2, 30s);
-    const messages::JobRequestOut out(MakeJob("big", big, BenchConfig(0.0254)));
+    const messages::JobRequestOut out(MakeMeshJob("big", big, BenchConfig(0.0254)));
     const auto t0 = Clock::now();
     dtgrasp_msg_JobRequest sample = out.sample();
     sample.stamp_us = service::NowMicros();
@@ -180,7 +180,7 @@ int Bench(bool quick) {
   {
     std::printf("\n3. end-to-end latency, mug, default plan (greedy, volumes), 2 workers\n");
     TempDir cache;
-    System system(domain, dir, cache.path().string());
+    System system(domain, dir, {}, cache.path().string());
     Client client(domain);
     system.AddWorker("w1");
     system.AddWorker("w2");
@@ -189,7 +189,7 @@ int Bench(bool quick) {
     const planner::PlannerConfig c = messages::ToPlannerConfig(messages::DefaultPlanParams());
     for (const char* run : {"cold", "cached"}) {
       const auto t0 = Clock::now();
-      client.Submit(MakeJob(std::string("mug-") + run, mug, c));
+      client.Submit(MakeMeshJob(std::string("mug-") + run, mug, c));
       std::string failure;
       const auto set = client.Wait(std::string("mug-") + run, &failure);
       std::printf("%-7s %.3f s (%s)\n", run, Since(t0),

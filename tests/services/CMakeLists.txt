@@ -7,3 +7,10 @@ add_dependencies(pipeline_processes_test dtgrasp-decomposer dtgrasp-candidates d
 # hang into a failure.
 set_tests_properties(pipeline_processes_test PROPERTIES TIMEOUT 1500)
 add_dependencies(pipeline_processes_test submit_job dtgrasp)
+
+# Two "hosts" (network namespaces joined by a veth pair) on config/cyclonedds-network.xml:
+# workers on the far host are lost when its link goes down and rejoin when it comes up.
+# Needs root (skipped otherwise).
+dtgrasp_add_test(NAME two_hosts_test SOURCES two_hosts_test.cpp
+  LIBS dtgrasp::messages dtgrasp::service dtgrasp::planner dtgrasp::objects DDS)
+add_dependencies(two_hosts_test dtgrasp-decomposer dtgrasp-candidates dtgrasp-sim-worker dtgrasp-ranker)

@@ -11,72 +11,13 @@
 #include <limits>
 #include <map>
 #include <memory>
-#include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
-#include "fixture/fixture.h"
-#include "fixture/planned_scene.h"
-#include "messages/job.h"
-#include "messages/results.h"
-#include "messages/work.h"
-#include "objects/procedural.h"
-#include "planner/planner.h"
-#include "processes.h"
-#include "system.h"
-#include "service.h"
-#include "topics.h"
-#include "transport/qos.h"
-#include "transport/sequence.h"
-#include "transport/waitset.h"
+#include "pipeline.h"
 
 namespace dtgrasp::testing {
 namespace {
-
-planner::PlannerConfig Config(planner::Mode mode) {
-  planner::PlannerConfig c = messages::ToPlannerConfig(messages::DefaultPlanParams());
-  c.mode = mode;
-  c.top = 5;
-  return c;
-}
-
-messages::Job MakeJob(const std::string& id, const std::string& object, const planner::PlannerConfig& config) {
-  messages::Job job;
-  job.job_id = id;
-  job.source = object;
-  job.hand = "barrett";
-  job.mesh = objects::MakeObject(object);
-  job.config = config;
-  job.stamp_us = service::NowMicros();
-  return job;
-}
-
-// The GraspSet against planner::Plan on the same mesh, tree and config in this process.
-void ExpectEqualsPlan(const messages::GraspSet& set, const std::string& object, const planner::PlannerConfig& config) {
-  const fixture::PlannedScene& scene = fixture::GetPlannedScene(object);
-  const planner::PlanResult plan = planner::Plan(*scene.model, scene.tree, config);
-  EXPECT_EQ(set.state, messages::JobState::kDone);
-  EXPECT_EQ(set.stats.generated, plan.stats.generated);
-  EXPECT_EQ(set.stats.simulated, plan.stats.simulated);
-  EXPECT_EQ(set.stats.force_closure, plan.stats.force_closure);
-  EXPECT_EQ(set.stats.stable, plan.stats.stable);
-  EXPECT_EQ(set.stats.distinct, plan.stats.distinct);
-  EXPECT_EQ(set.stats.best_epsilon, plan.stats.best_epsilon);
-  EXPECT_EQ(set.stats.greedy_stopped, plan.stats.greedy_stopped);
-  ASSERT_EQ(set.grasps.size(), plan.grasps.size());
-  for (std::size_t k = 0; k < plan.grasps.size(); ++k) {
-    const planner::Grasp &a = set.grasps[k], &b = plan.grasps[k];
-    EXPECT_EQ(a.id, b.id) << k;
-    EXPECT_EQ(a.epsilon, b.epsilon) << k;
-    EXPECT_EQ(a.volume, b.volume) << k;
-    EXPECT_EQ(a.cluster_size, b.cluster_size) << k;
-    EXPECT_EQ(a.candidate.X_OH.matrix(), b.candidate.X_OH.matrix()) << k;
-    EXPECT_EQ(a.result.X_OH.matrix(), b.result.X_OH.matrix()) << k;
-    EXPECT_EQ(a.result.joint_values, b.result.joint_values) << k;
-    EXPECT_EQ(a.result.contacts.size(), b.result.contacts.size()) << k;
-  }
-}
 
 class PipelineProcessesTest : public ::testing::Test {
  protected:

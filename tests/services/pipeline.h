@@ -1,10 +1,15 @@
 #pragma once
-// A whole local pipeline for the process tests and the pipeline benchmark: the three
-// services and sim workers as processes of the build tree (processes.h), and a client
-// that does what any DDS application does to submit jobs and read their grasps.
+// The distributed pipeline as real processes, for the integration tests: a Client (what
+// any DDS application does to submit jobs and read their grasps, in the test's process),
+// the System (decomposer, candidates, ranker and sim workers from the build tree, each a
+// Process logging into the test's temp dir, stopped when the System goes), and the
+// check that a job's GraspSet equals planner::Plan's result in this process.
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
 
 #include <chrono>
-#include <iostream>
 #include <map>
 #include <memory>
 #include <optional>
@@ -12,9 +17,12 @@
 #include <vector>
 
 #include "fixture/fixture.h"
+#include "fixture/planned_scene.h"
 #include "messages/job.h"
 #include "messages/results.h"
 #include "messages/work.h"
+#include "objects/procedural.h"
+#include "planner/planner.h"
 #include "processes.h"
 #include "service.h"
 #include "topics.h"
@@ -139,13 +147,20 @@ class Client {
 // The system: the three services and workers, each a process logging into the temp dir.
 class System {
  public:
-  /// The decomposer runs without a cache unless `cache` names one.
-  System(int domain, const TempDir& dir, const std::string& cache = "") : domain_(domain), dir_(dir) {
-    Add("decomposer", cache.empty() ? std::vector<std::string>{"--no-cache"} : std::vector<std::string>{"--cache", cache});
-    Add("candidates", {"--deadline", "3", "--deadline-per-candidate", "0.2", "--worker-timeout", "3"});
-    Add("ranker", {"--results", (dir / "results").string()});
+  /// `prefix` goes before every command (e.g. env VAR=... ip netns exec NS): the three
+  /// services and, unless AddWorker is given another, the workers. The decomposer runs
+  /// without a cache unless `cache` names one.
+  explicit System(int domain, const TempDir& dir, std::vector<std::string> prefix = {}, const std::string& cache = "")
+      : domain_(domain), dir_(dir), prefix_(std::move(prefix)) {
+    Add("decomposer", cache.empty() ? std::vector<std::string>{"--no-cache"} : std::vector<std::string>{"--cache", cache},
+        prefix_);
+    Add("candidates", {"--deadline", "3", "--deadline-per-candidate", "0.2", "--worker-timeout", "3"}, prefix_);
+    Add("ranker", {"--results", (dir / "results").string()}, prefix_);
   }
-  Process& AddWorker(const std::string& id) { return Add("sim-worker", {"--id", id}, id); }
+  Process& AddWorker(const std::string& id) { return AddWorker(id, prefix_); }
+  Process& AddWorker(const std::string& id, const std::vector<std::string>& prefix) {
+    return Add("sim-worker", {"--id", id}, prefix, id);
+  }
   Process& Service(const std::string& name) { return *processes_.at(name); }
   /// Every process's log, for a failure message.
   std::string Logs() const {
@@ -155,9 +170,11 @@ class System {
   }
 
  private:
-  Process& Add(const std::string& service, std::vector<std::string> args, std::string name = "") {
+  Process& Add(const std::string& service, std::vector<std::string> args, const std::vector<std::string>& prefix,
+              std::string name = "") {
     if (name.empty()) name = service;
-    std::vector<std::string> argv = {ServiceBinary(service).string(), "--domain", std::to_string(domain_)};
+    std::vector<std::string> argv = prefix;
+    argv.insert(argv.end(), {ServiceBinary(service).string(), "--domain", std::to_string(domain_)});
     argv.insert(argv.end(), args.begin(), args.end());
     auto p = std::make_unique<Process>(argv, dir_ / (name + ".log"));
     return *(processes_[name] = std::move(p));
@@ -165,7 +182,52 @@ class System {
 
   int domain_;
   const TempDir& dir_;
+  std::vector<std::string> prefix_;
   std::map<std::string, std::unique_ptr<Process>> processes_;
 };
+
+inline planner::PlannerConfig Config(planner::Mode mode) {
+  planner::PlannerConfig c = messages::ToPlannerConfig(messages::DefaultPlanParams());
+  c.mode = mode;
+  c.top = 5;
+  return c;
+}
+
+inline messages::Job MakeJob(const std::string& id, const std::string& object, const planner::PlannerConfig& config) {
+  messages::Job job;
+  job.job_id = id;
+  job.source = object;
+  job.hand = "barrett";
+  job.mesh = objects::MakeObject(object);
+  job.config = config;
+  job.stamp_us = service::NowMicros();
+  return job;
+}
+
+// The GraspSet against planner::Plan on the same mesh, tree and config in this process.
+inline void ExpectEqualsPlan(const messages::GraspSet& set, const std::string& object, const planner::PlannerConfig& config) {
+  const fixture::PlannedScene& scene = fixture::GetPlannedScene(object);
+  const planner::PlanResult plan = planner::Plan(*scene.model, scene.tree, config);
+  EXPECT_EQ(set.state, messages::JobState::kDone);
+  EXPECT_EQ(set.stats.generated, plan.stats.generated);
+  EXPECT_EQ(set.stats.simulated, plan.stats.simulated);
+  EXPECT_EQ(set.stats.force_closure, plan.stats.force_closure);
+  EXPECT_EQ(set.stats.stable, plan.stats.stable);
+  EXPECT_EQ(set.stats.distinct, plan.stats.distinct);
+  EXPECT_EQ(set.stats.best_epsilon, plan.stats.best_epsilon);
+  EXPECT_EQ(set.stats.greedy_stopped, plan.stats.greedy_stopped);
+  ASSERT_EQ(set.grasps.size(), plan.grasps.size());
+  for (std::size_t k = 0; k < plan.grasps.size(); ++k) {
+    const planner::Grasp &a = set.grasps[k], &b = plan.grasps[k];
+    EXPECT_EQ(a.id, b.id) << k;
+    EXPECT_EQ(a.epsilon, b.epsilon) << k;
+    EXPECT_EQ(a.volume, b.volume) << k;
+    EXPECT_EQ(a.cluster_size, b.cluster_size) << k;
+    EXPECT_EQ(a.candidate.X_OH.matrix(), b.candidate.X_OH.matrix()) << k;
+    EXPECT_EQ(a.result.X_OH.matrix(), b.result.X_OH.matrix()) << k;
+    EXPECT_EQ(a.result.joint_values, b.result.joint_values) << k;
+    EXPECT_EQ(a.result.contacts.size(), b.result.contacts.size()) << k;
+  }
+}
 
 }  // namespace dtgrasp::testing
