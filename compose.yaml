@@ -85,7 +85,7 @@ services:
     <<: *dtgrasp
     profiles: [client]
     restart: "no"
-    command: ["dtgrasp", "--help"]
+    command: ["dtgrasp", "monitor"]
     depends_on: [candidates]
     network_mode: "service:candidates"
 

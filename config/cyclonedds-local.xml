@@ -36,8 +36,10 @@
     </Discovery>
     <Internal>
       <!-- Room for a multi-MB sample's fragments in the socket and the writer's history
-           cache; 4 MB is this machine's net.core.rmem_max. -->
-      <SocketReceiveBufferSize min="4MB"/>
+           cache. Asks for 4 MB and accepts what net.core.rmem_max allows (a stock Debian
+           allows about 208 KB): with only max set, Cyclone 0.10.2 does not fail when it
+           gets less, where a min would make every participant fail to start. -->
+      <SocketReceiveBufferSize max="4MB"/>
       <Watermarks>
         <WhcHigh>32MB</WhcHigh>
       </Watermarks>

@@ -157,7 +157,11 @@ class SimWorker {
       }
       status_.rate = Rate(now);
       status_.stamp_us = service::NowMicros();
-      heartbeat_.Write(messages::Encode(status_));
+      try {
+        heartbeat_.Write(messages::Encode(status_));
+      } catch (const std::exception& e) {  // a reader that stays behind: the next beat retries
+        service::Log(kName, "", std::string("status not sent: ") + e.what());
+      }
       last_beat_ = now;
     }
     return kHeartbeat - (now - last_beat_);
@@ -228,7 +232,12 @@ class SimWorker {
       return;
     }
     out.evaluation_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    results_.Write(messages::SimResultsOut(out).sample());
+    try {
+      results_.Write(messages::SimResultsOut(out).sample());
+    } catch (const std::exception& e) {  // a reader that stays behind: the batch's deadline reassigns it
+      service::Log(kName, work.job_id, "results of batch " + std::to_string(work.batch_id) + " not sent: " + e.what());
+      return;
+    }
     ++status_.batches_done;
     status_.candidates_done += out.results.size();
     done_.push_back({Clock::now(), out.results.size()});

@@ -125,21 +125,20 @@ TEST_F(PipelineProcessesTest, CandidatesAndDecomposerKilledAndRestartedMidJobLea
   ExpectEqualsPlan(*set, "mug", config);
 }
 
-TEST_F(PipelineProcessesTest, RankerKilledMidJobEndsTheJobWithAReasonNotAHang) {
+TEST_F(PipelineProcessesTest, RankerKilledMidJobAsksAReplayAndTheResultIsUnchanged) {
   system_->AddWorker("w1");
   system_->AddWorker("w2");
   const planner::PlannerConfig config = LongConfig();
   const std::string id = "mug-ranker";
   client_->Submit(MakeJob(id, "mug", config));
   ASSERT_TRUE(WaitForProgress(*client_, id, 300)) << "the job never got going";
-  system_->Service("ranker").Restart();
+  system_->Service("ranker").Restart();  // kill -9: the results it had are lost
   std::string failure;
   const auto set = client_->Wait(id, &failure);
-  if (set) {
-    ExpectEqualsPlan(*set, "mug", config);
-  } else {
-    EXPECT_NE(failure.find("never reached the ranker"), std::string::npos) << failure;
-  }
+  ASSERT_TRUE(set) << failure;
+  ExpectEqualsPlan(*set, "mug", config);
+  EXPECT_NE(system_->Service("ranker").LogText().find("asked a replay"), std::string::npos);
+  EXPECT_NE(system_->Service("candidates").LogText().find("replaying from round 1"), std::string::npos);
 }
 
 // A request built as any DDS application could, with one thing wrong.
