@@ -22,10 +22,28 @@ void ToProto(const Eigen::Isometry3d& X_AB, Pose* out) {
   o->set_x(q.x());
   o->set_y(q.y());
   o->set_z(q.z());
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) out->add_rotation(X_AB.linear()(i, j));
 }
 
 Eigen::Isometry3d FromProto(const Pose& pose) {
   const Eigen::Vector3d p = FromProto(pose.position());
+  if (pose.rotation_size() != 0) {
+    if (pose.rotation_size() != 9) {
+      throw std::invalid_argument("pose: rotation has " + std::to_string(pose.rotation_size()) + " values, not 9");
+    }
+    Eigen::Matrix3d R;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) R(i, j) = pose.rotation(3 * i + j);
+    if (!p.allFinite() || !R.allFinite()) throw std::invalid_argument("pose: non-finite value");
+    if (!(R.transpose() * R).isIdentity(1e-6) || R.determinant() < 0) {
+      throw std::invalid_argument("pose: rotation is not a rotation (R^T R != I or det < 0)");
+    }
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = R;
+    X.translation() = p;
+    return X;
+  }
   Eigen::Quaterniond q(pose.orientation().w(), pose.orientation().x(), pose.orientation().y(), pose.orientation().z());
   if (!p.allFinite() || !q.coeffs().allFinite()) throw std::invalid_argument("pose: non-finite value");
   if (std::abs(q.norm() - 1.0) > 1e-6) {

@@ -10,8 +10,9 @@ namespace dtgrasp::cache {
 
 // Bumped whenever the decomposition algorithm changes what it computes for the same mesh
 // and parameters, so that caches never serve a tree of an older algorithm (v4: every
-// merge pair fitted, no pruning; flat parts have their own fit status).
-constexpr const char* kDecompositionVersion = "decomposition/v4";
+// merge pair fitted, no pruning; flat parts have their own fit status; v5: rotations
+// stored exactly, so a cached tree is the fresh one bit for bit).
+constexpr const char* kDecompositionVersion = "decomposition/v5";
 
 std::string DecompositionKey(const geometry::TriangleMesh& mesh, const superquadric::DecompositionConfig& config) {
   std::string params;

@@ -31,8 +31,13 @@ TEST(DecompositionCacheTest, CacheHitGivesTheSameTreeAndParametersChangeTheKey) 
   const auto second = DecomposeCached(mesh, config, &cache);
   EXPECT_TRUE(second.from_cache);
   EXPECT_EQ(first.key, second.key);
-  // The hit is the fresh tree as the archive keeps it (rotations as quaternions), bit for bit.
-  EXPECT_EQ(Bytes(archive::FromProto(archive::ToProto(first.tree, "", config))), Bytes(second.tree));
+  // The hit is the fresh tree bit for bit: the poses too (the archive keeps each rotation
+  // exactly, not only as a rounded quaternion), so a plan from the cache is the fresh plan.
+  EXPECT_EQ(Bytes(first.tree), Bytes(second.tree));
+  ASSERT_EQ(first.tree.nodes.size(), second.tree.nodes.size());
+  for (std::size_t n = 0; n < first.tree.nodes.size(); ++n) {
+    EXPECT_EQ(first.tree.nodes[n].superquadric.X_OS.matrix(), second.tree.nodes[n].superquadric.X_OS.matrix()) << n;
+  }
   config.seed = 2;
   EXPECT_NE(DecompositionKey(mesh, config), first.key);
   config = SmallDecompositionConfig();
