@@ -142,7 +142,11 @@ int main(int argc, char** argv) {
   const dds_entity_t grasp_topic = dds_create_topic(participant, &dtgrasp_msg_GraspSet_desc,
                                                     dtgrasp_msg_GRASP_SET_TOPIC, NULL, NULL);
   const dds_entity_t writer = dds_create_writer(participant, request_topic, qos, NULL);
-  const dds_entity_t status_reader = dds_create_reader(participant, status_topic, qos, NULL);
+  /* Several services write a job's status: keep one sample per writer until taken. */
+  dds_qos_t* status_qos = state_qos();
+  dds_qset_history(status_qos, DDS_HISTORY_KEEP_LAST, 16);
+  const dds_entity_t status_reader = dds_create_reader(participant, status_topic, status_qos, NULL);
+  dds_delete_qos(status_qos);
   const dds_entity_t grasp_reader = dds_create_reader(participant, grasp_topic, qos, NULL);
   dds_delete_qos(qos);
   if (writer < 0 || status_reader < 0 || grasp_reader < 0) {

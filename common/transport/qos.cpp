@@ -82,6 +82,13 @@ Qos State(std::int32_t max_instances) { return LatestPerInstance(DDS_SECS(1), ma
 
 Qos Status() { return State(); }
 
+Qos StatusReader() {
+  Qos q = State();
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, kStatusDepth);
+  dds_qset_resource_limits(q.get(), kMaxJobs * kStatusDepth, kMaxJobs, kStatusDepth);
+  return q;
+}
+
 Qos Work() { return BoundedStream(64); }
 
 Qos Results() { return BoundedStream(256); }

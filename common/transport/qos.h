@@ -41,6 +41,9 @@ inline constexpr std::int32_t kMaxJobs = 1000;
 inline constexpr std::int32_t kMaxQueuedRequests = 256;
 /// Workers at most in WorkerStatus's history.
 inline constexpr std::int32_t kMaxWorkers = 256;
+/// Samples per job kept at a JobStatus reader until taken (StatusReader): more than the
+/// services that write a job's status (decomposer, candidates, ranker, a failing worker).
+inline constexpr std::int32_t kStatusDepth = 16;
 
 /// JobRequest, on both the submitter's writer and the services' readers:
 /// - RELIABILITY RELIABLE, max_blocking_time 10 s: a request carries a mesh of up to
@@ -75,6 +78,15 @@ Qos State(std::int32_t max_instances = kMaxJobs);
 /// policies (a separate name because every service writes it, and readers apply the
 /// highest-(state, stamp) rule of idl/job.idl).
 Qos Status();
+
+/// JobStatus on the readers (the monitors' and the services'): Status() with HISTORY
+/// KEEP_LAST kStatusDepth per instance (RESOURCE_LIMITS max_samples_per_instance the same,
+/// max_samples kMaxJobs x kStatusDepth). Several services write a job's status; with one
+/// sample per instance at the reader, the latest-arriving sample would replace the others
+/// before they are taken — a late joiner could get a writer's old DECOMPOSING after another
+/// writer's CANCELLED and never see the cancel. The depth keeps one per writer until
+/// taken, and the reader applies the highest-(state, stamp) rule.
+Qos StatusReader();
 
 /// WorkAssignment (keyless), on the dispatcher's writer and each worker's reader, in the
 /// worker's partition:

@@ -66,7 +66,7 @@ class Candidates {
         workers_(participant, topics_.worker_status, transport::qos::Heartbeat()),
         results_(participant, topics_.sim_results, transport::qos::Results()),
         control_(participant, topics_.job_control, transport::qos::State()),
-        statuses_(participant, topics_.job_status, transport::qos::Status()),
+        statuses_(participant, topics_.job_status, transport::qos::StatusReader()),
         rounds_(participant, topics_.rounds, transport::qos::State()),
         status_(participant, topics_.job_status, transport::qos::Status()) {}
 

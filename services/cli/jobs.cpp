@@ -35,7 +35,7 @@ struct JobOptions {
 
 const char* kSettleNote =
     "Reads the services' transient-local samples until they settle: until writers are matched and no sample "
-    "has come for 0.25 s, at most 2 s (with no service running it takes the 2 s).";
+    "has come for 0.25 s, at least 1 s and at most 2 s (with no service running it takes the 2 s).";
 
 /// The job's status, or throws "no job ..." (exit 1).
 messages::JobStatus KnownJob(PipelineClient& client, const std::string& job) {
@@ -120,7 +120,7 @@ void RegisterCancel(CLI::App& app) {
                                ": nothing to cancel");
     }
     transport::Reader<dtgrasp_msg_JobStatus> statuses(client.participant, client.topics.job_status,
-                                                      transport::qos::Status());
+                                                      transport::qos::StatusReader());
     transport::Writer<dtgrasp_msg_JobControl> writer(client.participant, client.topics.job_control, transport::qos::State());
     messages::JobControl control;
     control.job_id = opts->job;

@@ -79,7 +79,7 @@ void RegisterMonitor(CLI::App& app) {
     service::StopSignal stop;
     PipelineClient client(opts->domain);
     transport::Reader<dtgrasp_msg_JobStatus> statuses(client.participant, client.topics.job_status,
-                                                      transport::qos::Status());
+                                                      transport::qos::StatusReader());
     transport::Reader<dtgrasp_msg_WorkerStatus> heartbeats(client.participant, client.topics.worker_status,
                                                            transport::qos::Heartbeat());
     transport::GuardCondition guard(client.participant);

@@ -77,7 +77,7 @@ std::vector<messages::WorkerStatus> LiveWorkers::List() const {
 }
 
 JobStatuses ReadStatuses(PipelineClient& client, bool* services_seen, const Settle& settle) {
-  transport::Reader<dtgrasp_msg_JobStatus> reader(client.participant, client.topics.job_status, transport::qos::Status());
+  transport::Reader<dtgrasp_msg_JobStatus> reader(client.participant, client.topics.job_status, transport::qos::StatusReader());
   JobStatuses statuses;
   const bool seen = ReadSettled<dtgrasp_msg_JobStatus>(
       reader,

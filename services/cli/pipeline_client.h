@@ -36,6 +36,9 @@ void AddDomainOption(CLI::App* cmd, int* domain);
 struct Settle {
   std::chrono::milliseconds bound{2000};
   std::chrono::milliseconds quiet{250};
+  /// Never settled sooner: the services' writers are discovered one by one, and on a
+  /// loaded machine one may match (and deliver its history) well after the first.
+  std::chrono::milliseconds min{1000};
 };
 
 /// Samples of one reader, each handed to `on_sample` with its info (data or an
@@ -45,7 +48,8 @@ template <typename T>
 bool ReadSettled(transport::Reader<T>& reader,
                  const std::function<bool(const T&, const dds_sample_info_t&)>& on_sample, const Settle& settle = {}) {
   using Clock = std::chrono::steady_clock;
-  const auto deadline = Clock::now() + settle.bound;
+  const auto start = Clock::now();
+  const auto deadline = start + settle.bound;
   if (!reader.WaitForWriters(1, settle.bound)) return false;
   std::uint32_t matched = reader.MatchedWriters();
   for (;;) {
@@ -59,7 +63,7 @@ bool ReadSettled(transport::Reader<T>& reader,
       continue;
     }
     const std::uint32_t now_matched = reader.MatchedWriters();
-    if (now_matched == matched) return true;
+    if (now_matched == matched && Clock::now() - start >= settle.min) return true;
     matched = now_matched;
   }
 }

@@ -114,7 +114,7 @@ void RegisterSubmit(CLI::App& app) {
     if (opts->wait) stop.emplace();
     PipelineClient client(opts->domain);
     transport::Reader<dtgrasp_msg_JobStatus> statuses(client.participant, client.topics.job_status,
-                                                      transport::qos::Status());
+                                                      transport::qos::StatusReader());
     std::optional<transport::Reader<dtgrasp_msg_GraspSet>> sets;
     if (opts->wait) sets.emplace(client.participant, client.topics.grasp_set, transport::qos::State());
     transport::Writer<dtgrasp_msg_JobRequest> writer(client.participant, client.topics.job_request, transport::qos::Jobs());

@@ -45,7 +45,7 @@ class Decomposer {
         topics_(participant),
         requests_(participant, topics_.job_request, transport::qos::Jobs()),
         accepted_(participant, topics_.job_request, transport::qos::Jobs()),
-        statuses_(participant, topics_.job_status, transport::qos::Status()),
+        statuses_(participant, topics_.job_status, transport::qos::StatusReader()),
         status_(participant, topics_.job_status, transport::qos::Status()),
         trees_(participant, topics_.tree, transport::qos::State()) {
     if (!options.no_cache) {

@@ -68,7 +68,7 @@ class Ranker {
         trees_(participant, topics_.tree, transport::qos::State()),
         rounds_(participant, topics_.rounds, transport::qos::State()),
         results_(participant, topics_.sim_results, transport::qos::Results()),
-        statuses_(participant, topics_.job_status, transport::qos::Status()),
+        statuses_(participant, topics_.job_status, transport::qos::StatusReader()),
         status_(participant, topics_.job_status, transport::qos::Status()),
         control_(participant, topics_.job_control, transport::qos::State()),
         grasps_(participant, topics_.grasp_set, transport::qos::State()) {}

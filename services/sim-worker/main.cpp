@@ -61,7 +61,7 @@ class SimWorker {
       : options_(options),
         topics_(participant),
         requests_(participant, topics_.job_request, transport::qos::Jobs()),
-        statuses_(participant, topics_.job_status, transport::qos::Status()),
+        statuses_(participant, topics_.job_status, transport::qos::StatusReader()),
         work_(participant, topics_.work_assignment, transport::qos::Work(), transport::WorkerPartition(options.id)),
         results_(participant, topics_.sim_results, transport::qos::Results()),
         heartbeat_(participant, topics_.worker_status, transport::qos::Heartbeat()),

@@ -49,7 +49,7 @@ class Client {
         topics_(participant_),
         requests_(participant_, topics_.job_request, transport::qos::Jobs()),
         control_(participant_, topics_.job_control, transport::qos::State()),
-        statuses_(participant_, topics_.job_status, transport::qos::Status()),
+        statuses_(participant_, topics_.job_status, transport::qos::StatusReader()),
         grasps_(participant_, topics_.grasp_set, transport::qos::State()),
         workers_(participant_, topics_.worker_status, transport::qos::Heartbeat()),
         waitset_(participant_) {
