@@ -226,8 +226,14 @@ class Candidates {
           continue;
         }
         if (!coordinator_.HasJob(r.job_id)) continue;  // finished, cancelled, or from before a restart
+        const bool was_lost = Lost(r.worker_id);
         const pipeline::ResultsOutcome o = coordinator_.OnResults(
             r.worker_id, r.job_id, static_cast<dispatch::RoundId>(r.round), r.batch_id, r.epoch, r.results, now);
+        // A lost worker's results re-admit it (dispatch/dispatcher.h) before its next status
+        // would: say so, as for a status.
+        if (was_lost && !Lost(r.worker_id)) {
+          service::Log(kName, "", "worker " + r.worker_id + " joined (heard from its results)");
+        }
         if (o.rejected > 0) service::Log(kName, r.job_id, std::to_string(o.rejected) + " results refused: " + o.problem);
         if (!o.failed.empty()) {
           Fail(r.job_id, o.failed);
@@ -307,6 +313,13 @@ class Candidates {
         finished_.insert(id);
       }
     }
+  }
+
+  bool Lost(const std::string& worker) const {
+    for (const dispatch::WorkerInfo& w : coordinator_.dispatcher().Workers()) {
+      if (w.worker == worker) return w.state == dispatch::WorkerState::kLost;
+    }
+    return false;
   }
 
   transport::Writer<dtgrasp_msg_WorkAssignment>& Writer(const std::string& worker) {
