@@ -220,6 +220,14 @@ JobStatusOut::JobStatusOut(const JobStatus& s) {
   sample_.stamp_us = s.stamp_us;
 }
 
+bool Final(JobState state) {
+  return state == JobState::kDone || state == JobState::kFailed || state == JobState::kCancelled;
+}
+
+bool Final(dtgrasp_msg_JobState state) {
+  return state == dtgrasp_msg_JOB_DONE || state == dtgrasp_msg_JOB_FAILED || state == dtgrasp_msg_JOB_CANCELLED;
+}
+
 JobStatus DecodeJobStatus(const dtgrasp_msg_JobStatus& m) {
   JobStatus s;
   s.job_id = internal::String(m.job_id, "JobStatus.job_id", true);

@@ -70,6 +70,10 @@ Job DecodeJobRequest(const dtgrasp_msg_JobRequest& sample, const MeshLimits& lim
 enum class JobState { kQueued, kDecomposing, kSimulating, kRanking, kDone, kFailed, kCancelled };
 /// "queued", "decomposing", "simulating", "ranking", "done", "failed", "cancelled".
 std::string_view ToString(JobState state);
+/// A final state: done, failed or cancelled (no state follows it).
+bool Final(JobState state);
+/// The same for a received sample's state (no decoding needed to filter).
+bool Final(dtgrasp_msg_JobState state);
 
 struct LevelCount {
   int level = 1;

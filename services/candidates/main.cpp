@@ -51,10 +51,6 @@ dispatch::Duration Seconds(double s) {
   return std::chrono::duration_cast<dispatch::Duration>(std::chrono::duration<double>(s));
 }
 
-bool Final(dtgrasp_msg_JobState state) {
-  return state == dtgrasp_msg_JOB_DONE || state == dtgrasp_msg_JOB_FAILED || state == dtgrasp_msg_JOB_CANCELLED;
-}
-
 class Candidates {
  public:
   Candidates(const Options& options, const transport::Participant& participant)
@@ -304,7 +300,7 @@ class Candidates {
     }
     for (auto loan = statuses_.Take(16); !loan.empty(); loan = statuses_.Take(16)) {
       for (std::size_t i = 0; i < loan.size(); ++i) {
-        if (!loan.info(i).valid_data || !Final(loan[i].state)) continue;
+        if (!loan.info(i).valid_data || !messages::Final(loan[i].state)) continue;
         const std::string id(transport::GetString(loan[i].job_id));
         plans_.erase(id);  // final: no replay can come
         if (loan[i].state == dtgrasp_msg_JOB_DONE) continue;

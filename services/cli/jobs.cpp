@@ -92,7 +92,7 @@ void RegisterResult(CLI::App& app) {
       const messages::JobStatus status = KnownJob(client, opts->job);
       throw std::runtime_error("job " + opts->job + " is " + std::string(messages::ToString(status.state)) +
                                ": it has no result" +
-                               (Finished(status.state) ? "" : " yet (dtgrasp status " + opts->job + ")"));
+                               (messages::Final(status.state) ? "" : " yet (dtgrasp status " + opts->job + ")"));
     }
     if (opts->json) std::cout << GraspSetJson(*set) << "\n";
     CheckSucceeded(*set);
@@ -115,7 +115,7 @@ void RegisterCancel(CLI::App& app) {
   cmd->callback([opts]() {
     PipelineClient client(opts->domain);
     const messages::JobStatus before = KnownJob(client, opts->job);
-    if (Finished(before.state)) {
+    if (messages::Final(before.state)) {
       throw std::runtime_error("job " + opts->job + " is already " + std::string(messages::ToString(before.state)) +
                                ": nothing to cancel");
     }
@@ -135,7 +135,7 @@ void RegisterCancel(CLI::App& app) {
     using Clock = std::chrono::steady_clock;
     const auto deadline =
         Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opts->timeout));
-    while (!Finished(latest.state)) {
+    while (!messages::Final(latest.state)) {
       const auto left = deadline - Clock::now();
       if (left <= Clock::duration::zero() || !statuses.WaitForData(left)) break;
       const auto loan = statuses.Take(64);
@@ -152,7 +152,7 @@ void RegisterCancel(CLI::App& app) {
                 << "\n";
       return;
     }
-    if (Finished(latest.state)) {
+    if (messages::Final(latest.state)) {
       throw std::runtime_error("job " + opts->job + " finished (" + std::string(messages::ToString(latest.state)) +
                                ") before the cancel took effect");
     }

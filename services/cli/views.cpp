@@ -164,11 +164,6 @@ std::string FormatDuration(double seconds) {
   return buffer;
 }
 
-bool Finished(messages::JobState state) {
-  return state == messages::JobState::kDone || state == messages::JobState::kFailed ||
-         state == messages::JobState::kCancelled;
-}
-
 double EtaSeconds(const messages::JobStatus& s) {
   if (s.state != messages::JobState::kSimulating || !(s.rate > 0) ||
       s.candidates_generated < s.candidates_simulated) {
@@ -369,7 +364,7 @@ std::string WorkersJson(const std::vector<messages::WorkerStatus>& workers, std:
 std::string RenderMonitor(const MonitorSnapshot& snapshot, std::size_t width, std::size_t max_finished) {
   width = std::max<std::size_t>(width, 60);
   std::vector<messages::JobStatus> running, finished;
-  for (const auto& s : snapshot.jobs) (Finished(s.state) ? finished : running).push_back(s);
+  for (const auto& s : snapshot.jobs) (messages::Final(s.state) ? finished : running).push_back(s);
   const auto by_id = [](const messages::JobStatus& a, const messages::JobStatus& b) { return a.job_id < b.job_id; };
   std::sort(running.begin(), running.end(), by_id);
   std::sort(finished.begin(), finished.end(), [](const messages::JobStatus& a, const messages::JobStatus& b) {

@@ -32,9 +32,6 @@ std::string FormatDuration(double seconds);
 /// later levels' candidates are not generated yet: a lower bound); else negative.
 double EtaSeconds(const messages::JobStatus& status);
 
-/// True for done, failed, cancelled: the job's status changes no more.
-bool Finished(messages::JobState state);
-
 /// One line of a job's progress, as `submit --wait` shows it: the stage, and while
 /// simulating "level L (round/levels): done/total candidates, best ε E, R sim/s" for the
 /// current round.

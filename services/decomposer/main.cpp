@@ -76,8 +76,7 @@ class Decomposer {
     for (auto loan = statuses_.Take(16); !loan.empty(); loan = statuses_.Take(16)) {
       for (std::size_t i = 0; i < loan.size(); ++i) {
         if (!loan.info(i).valid_data) continue;
-        const auto state = loan[i].state;
-        if (state != dtgrasp_msg_JOB_DONE && state != dtgrasp_msg_JOB_FAILED && state != dtgrasp_msg_JOB_CANCELLED) continue;
+        if (!messages::Final(loan[i].state)) continue;
         const std::string id(transport::GetString(loan[i].job_id));
         if (republished_.erase(id) == 0) continue;
         dtgrasp_msg_JobRequest key{};

@@ -55,10 +55,6 @@ struct Options {
   int domain = -1;
 };
 
-bool Final(dtgrasp_msg_JobState state) {
-  return state == dtgrasp_msg_JOB_DONE || state == dtgrasp_msg_JOB_FAILED || state == dtgrasp_msg_JOB_CANCELLED;
-}
-
 class Ranker {
  public:
   Ranker(const Options& options, const transport::Participant& participant)
@@ -137,7 +133,7 @@ class Ranker {
     }
     for (auto loan = statuses_.Take(16); !loan.empty(); loan = statuses_.Take(16)) {
       for (std::size_t i = 0; i < loan.size(); ++i) {
-        if (!loan.info(i).valid_data || !Final(loan[i].state) || loan[i].state == dtgrasp_msg_JOB_DONE) continue;
+        if (!loan.info(i).valid_data || !messages::Final(loan[i].state) || loan[i].state == dtgrasp_msg_JOB_DONE) continue;
         const std::string id(transport::GetString(loan[i].job_id));
         if (jobs_.erase(id) > 0) {
           collector_.RemoveJob(id);

@@ -99,8 +99,7 @@ class SimWorker {
     for (auto loan = statuses_.Take(16); !loan.empty(); loan = statuses_.Take(16)) {
       for (std::size_t i = 0; i < loan.size(); ++i) {
         if (!loan.info(i).valid_data) continue;
-        const auto state = loan[i].state;
-        if (state == dtgrasp_msg_JOB_DONE || state == dtgrasp_msg_JOB_FAILED || state == dtgrasp_msg_JOB_CANCELLED) {
+        if (messages::Final(loan[i].state)) {
           Forget(std::string(transport::GetString(loan[i].job_id)), "job finished");
         }
       }
