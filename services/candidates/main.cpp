@@ -29,6 +29,7 @@
 #include "messages/work.h"
 #include "pipeline/coordinator.h"
 #include "service.h"
+#include "status.h"
 #include "topics.h"
 #include "transport/qos.h"
 #include "transport/sequence.h"
@@ -294,7 +295,7 @@ class Candidates {
         plans_.erase(id);
         coordinator_.CancelJob(id);
         finished_.insert(id);
-        Publish(id, messages::JobState::kCancelled, "cancelled: " + control.reason);
+        service::PublishStatus(status_, id, messages::JobState::kCancelled, "cancelled: " + control.reason);
         service::Log(kName, id, "cancelled");
       }
     }
@@ -346,14 +347,6 @@ class Candidates {
     // plans_ keeps the job until its status is final: the ranker may still ask a replay.
   }
 
-  void Publish(const std::string& id, messages::JobState state, const std::string& message) {
-    messages::JobStatus s;
-    s.job_id = id;
-    s.state = state;
-    s.message = message;
-    s.stamp_us = service::NowMicros();
-    status_.Write(messages::JobStatusOut(s).sample());
-  }
 
   void Fail(const std::string& id, const std::string& message) {
     service::Log(kName, id, "failed: " + message);
@@ -361,7 +354,7 @@ class Candidates {
     plans_.erase(id);
     coordinator_.CancelJob(id);
     finished_.insert(id);
-    Publish(id, messages::JobState::kFailed, message);
+    service::PublishStatus(status_, id, messages::JobState::kFailed, message);
   }
 
   const transport::Participant& participant_;
@@ -407,24 +400,16 @@ int main(int argc, char** argv) {
   options.dispatch.worker_timeout = Seconds(options.worker_timeout);
   return service::Run(kName, [&] {
     options.dispatch.Validate();
-    const std::string uri = service::UseLoopbackConfigUnlessSet();
-    transport::Participant participant(options.domain < 0 ? DDS_DOMAIN_DEFAULT : options.domain);
-    Candidates candidates(options, participant);
-    transport::GuardCondition guard(participant);
-    stop.Attach(&guard);
-    transport::Waitset waitset(participant);
-    candidates.AttachTo(waitset);
-    waitset.Attach(guard);
-    service::Log(kName, "", "started (" + uri + ")");
+    service::Loop loop(kName, stop, options.domain);
+    Candidates candidates(options, loop.participant());
+    candidates.AttachTo(loop.waitset());
+    loop.Started();
     Clock::duration wait = std::chrono::seconds(1);
-    while (!stop.requested()) {
-      waitset.Wait(wait);
+    while (loop.Wait(wait)) {
       const auto now = Clock::now();
       candidates.Drain(now);
       wait = candidates.Dispatch(now);
     }
-    stop.Attach(nullptr);
-    service::Log(kName, "", "stopping on signal " + std::to_string(stop.signal()));
     return 0;
   });
 }

@@ -84,6 +84,30 @@ std::string UseLoopbackConfigUnlessSet() {
                            looked + "): set CYCLONEDDS_URI or DTGRASP_CONFIG_DIR");
 }
 
+Loop::Loop(std::string_view service, StopSignal& stop, int domain)
+    : service_(service),
+      stop_(stop),
+      uri_(UseLoopbackConfigUnlessSet()),
+      participant_(domain < 0 ? DDS_DOMAIN_DEFAULT : static_cast<dds_domainid_t>(domain)),
+      guard_(participant_),
+      waitset_(participant_) {
+  waitset_.Attach(guard_);
+  stop_.Attach(&guard_);
+}
+
+Loop::~Loop() {
+  stop_.Attach(nullptr);
+  if (stop_.requested()) Log(service_, "", "stopping on signal " + std::to_string(stop_.signal()));
+}
+
+void Loop::Started(const std::string& what) { Log(service_, "", "started (" + uri_ + ")" + what); }
+
+bool Loop::Wait(std::chrono::nanoseconds timeout) {
+  if (stop_.requested()) return false;
+  waitset_.Wait(timeout);
+  return !stop_.requested();
+}
+
 std::int64_t NowMicros() {
   return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
       .count();

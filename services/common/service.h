@@ -5,6 +5,7 @@
 // and exit code 1.
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -53,6 +54,37 @@ class StopSignal {
 /// the source tree. Call before creating the participant. Returns the URI in force.
 /// Throws std::runtime_error when CYCLONEDDS_URI is unset and no such file is found.
 std::string UseLoopbackConfigUnlessSet();
+
+/// What every service's main runs around its work: the DDS configuration
+/// (UseLoopbackConfigUnlessSet), the participant, one waitset that a guard condition
+/// triggered by `stop` also wakes, and the "started" and "stopping" log lines.
+class Loop {
+ public:
+  /// Joins `domain` (< 0: the configuration's default). Throws transport::DdsError,
+  /// std::runtime_error (no configuration).
+  Loop(std::string_view service, StopSignal& stop, int domain);
+  /// Detaches the guard from `stop`; logs "stopping on signal N" when a signal came.
+  ~Loop();
+  Loop(const Loop&) = delete;
+  Loop& operator=(const Loop&) = delete;
+
+  const transport::Participant& participant() const { return participant_; }
+  /// Attach the service's readers here.
+  transport::Waitset& waitset() { return waitset_; }
+  /// Logs "started (<configuration URI>)" followed by `what`.
+  void Started(const std::string& what = "");
+  /// Waits until a reader has data, `timeout` passes or a stop is requested; false once a
+  /// stop is requested (then the service ends its loop).
+  bool Wait(std::chrono::nanoseconds timeout);
+
+ private:
+  std::string service_;
+  StopSignal& stop_;
+  std::string uri_;
+  transport::Participant participant_;
+  transport::GuardCondition guard_;
+  transport::Waitset waitset_;
+};
 
 /// Microseconds since the Unix epoch (UTC), as the messages' stamp_us.
 std::int64_t NowMicros();

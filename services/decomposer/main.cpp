@@ -22,6 +22,7 @@
 #include "messages/job.h"
 #include "messages/tree.h"
 #include "service.h"
+#include "status.h"
 #include "topics.h"
 #include "transport/qos.h"
 #include "transport/sequence.h"
@@ -88,15 +89,6 @@ class Decomposer {
   }
 
  private:
-  void Publish(const std::string& id, messages::JobState state, const std::string& message) {
-    messages::JobStatus status;
-    status.job_id = id;
-    status.state = state;
-    status.message = message;
-    status.stamp_us = service::NowMicros();
-    status_.Write(messages::JobStatusOut(status).sample());
-  }
-
   void Handle(const dtgrasp_msg_JobRequest& sample) {
     const std::string id(transport::GetString(sample.job_id));
     messages::Job job;
@@ -109,7 +101,7 @@ class Decomposer {
       }
     } catch (const std::exception& e) {
       service::Log(kName, id, std::string("refused: ") + e.what());
-      if (!id.empty()) Publish(id, messages::JobState::kFailed, e.what());
+      if (!id.empty()) service::PublishStatus(status_, id, messages::JobState::kFailed, e.what());
       return;
     }
     accepted_.Write(sample);
@@ -118,7 +110,7 @@ class Decomposer {
     what << "accepted: " << job.mesh.triangles.size() << " triangles from " << (job.source.empty() ? "?" : job.source)
          << ", hand " << job.hand;
     service::Log(kName, id, what.str());
-    Publish(id, messages::JobState::kDecomposing, "decomposing");
+    service::PublishStatus(status_, id, messages::JobState::kDecomposing, "decomposing");
     try {
       const auto t0 = std::chrono::steady_clock::now();
       const cache::CachedDecomposition d = cache::DecomposeCached(job.mesh, job.config.decomposition, cache_.get());
@@ -136,7 +128,7 @@ class Decomposer {
       service::Log(kName, id, done.str());
     } catch (const std::exception& e) {
       service::Log(kName, id, std::string("decomposition failed: ") + e.what());
-      Publish(id, messages::JobState::kFailed, std::string("decomposition failed: ") + e.what());
+      service::PublishStatus(status_, id, messages::JobState::kFailed, std::string("decomposition failed: ") + e.what());
     }
   }
 
@@ -167,21 +159,11 @@ int main(int argc, char** argv) {
   app.add_option("--max-triangles", options.limits.max_triangles, "Refuse a mesh with more triangles");
   CLI11_PARSE(app, argc, argv);
   return service::Run(kName, [&] {
-    const std::string uri = service::UseLoopbackConfigUnlessSet();
-    transport::Participant participant(options.domain < 0 ? DDS_DOMAIN_DEFAULT : options.domain);
-    Decomposer decomposer(options, participant);
-    transport::GuardCondition guard(participant);
-    stop.Attach(&guard);
-    transport::Waitset waitset(participant);
-    decomposer.AttachTo(waitset);
-    waitset.Attach(guard);
-    service::Log(kName, "", "started (" + uri + ")");
-    while (!stop.requested()) {
-      waitset.Wait(std::chrono::nanoseconds::max());
-      decomposer.Drain();
-    }
-    stop.Attach(nullptr);
-    service::Log(kName, "", "stopping on signal " + std::to_string(stop.signal()));
+    service::Loop loop(kName, stop, options.domain);
+    Decomposer decomposer(options, loop.participant());
+    decomposer.AttachTo(loop.waitset());
+    loop.Started();
+    while (loop.Wait(std::chrono::nanoseconds::max())) decomposer.Drain();
     return 0;
   });
 }

@@ -34,6 +34,7 @@
 #include "messages/work.h"
 #include "pipeline/collector.h"
 #include "service.h"
+#include "status.h"
 #include "sim/sim.h"
 #include "topics.h"
 #include "transport/qos.h"
@@ -287,12 +288,7 @@ class Ranker {
 
   void Fail(const std::string& id, const std::string& message) {
     service::Log(kName, id, "failed: " + message);
-    messages::JobStatus s;
-    s.job_id = id;
-    s.state = messages::JobState::kFailed;
-    s.message = message;
-    s.stamp_us = service::NowMicros();
-    Write(s);
+    service::PublishStatus(status_, id, messages::JobState::kFailed, message);
     collector_.RemoveJob(id);
     jobs_.erase(id);
     finished_.insert(id);
@@ -326,22 +322,14 @@ int main(int argc, char** argv) {
   app.add_option("--domain", options.domain, "DDS domain id (default: the configuration's)")->check(CLI::Range(0, 230));
   CLI11_PARSE(app, argc, argv);
   return service::Run(kName, [&] {
-    const std::string uri = service::UseLoopbackConfigUnlessSet();
-    transport::Participant participant(options.domain < 0 ? DDS_DOMAIN_DEFAULT : options.domain);
-    Ranker ranker(options, participant);
-    transport::GuardCondition guard(participant);
-    stop.Attach(&guard);
-    transport::Waitset waitset(participant);
-    ranker.AttachTo(waitset);
-    waitset.Attach(guard);
-    service::Log(kName, "", "started (" + uri + "), archives in " + options.results);
-    while (!stop.requested()) {
-      waitset.Wait(kStatusPeriod);
+    service::Loop loop(kName, stop, options.domain);
+    Ranker ranker(options, loop.participant());
+    ranker.AttachTo(loop.waitset());
+    loop.Started(", archives in " + options.results);
+    while (loop.Wait(kStatusPeriod)) {
       ranker.Drain();
       ranker.Tick();
     }
-    stop.Attach(nullptr);
-    service::Log(kName, "", "stopping on signal " + std::to_string(stop.signal()));
     return 0;
   });
 }

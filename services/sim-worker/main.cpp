@@ -27,6 +27,7 @@
 #include "messages/work.h"
 #include "planner/planner.h"
 #include "service.h"
+#include "status.h"
 #include "sim/sim.h"
 #include "topics.h"
 #include "transport/qos.h"
@@ -221,12 +222,7 @@ class SimWorker {
     } catch (const std::exception& e) {
       const std::string message = std::string("simulation failed in batch ") + std::to_string(work.batch_id) + ": " + e.what();
       service::Log(kName, work.job_id, message);
-      messages::JobStatus failed;
-      failed.job_id = work.job_id;
-      failed.state = messages::JobState::kFailed;
-      failed.message = message;
-      failed.stamp_us = service::NowMicros();
-      failures_.Write(messages::JobStatusOut(failed).sample());
+      service::PublishStatus(failures_, work.job_id, messages::JobState::kFailed, message);
       Forget(work.job_id, "it failed");
       return;
     }
@@ -288,25 +284,17 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   CLI11_PARSE(app, argc, argv);
   return service::Run(kName, [&] {
-    const std::string uri = service::UseLoopbackConfigUnlessSet();
-    transport::Participant participant(options.domain < 0 ? DDS_DOMAIN_DEFAULT : options.domain);
-    SimWorker worker(options, participant);
-    transport::GuardCondition guard(participant);
-    stop.Attach(&guard);
-    transport::Waitset waitset(participant);
-    worker.AttachTo(waitset);
-    waitset.Attach(guard);
-    service::Log(kName, "", "started as " + options.id + " (" + uri + ")");
+    service::Loop loop(kName, stop, options.domain);
+    SimWorker worker(options, loop.participant());
+    worker.AttachTo(loop.waitset());
+    loop.Started(" as " + options.id);
     auto next_beat = worker.Heartbeat(true);
-    while (!stop.requested()) {
-      waitset.Wait(worker.Runnable() ? std::chrono::nanoseconds(0) : next_beat);
+    while (loop.Wait(worker.Runnable() ? std::chrono::nanoseconds(0) : next_beat)) {
       worker.Drain();
       worker.Step();
       next_beat = worker.Heartbeat();
     }
     worker.Stop();
-    stop.Attach(nullptr);
-    service::Log(kName, "", "stopping on signal " + std::to_string(stop.signal()));
     return 0;
   });
 }
