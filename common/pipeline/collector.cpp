@@ -16,6 +16,8 @@ void Collector::Reset(const std::string& id) {
   if (it == jobs_.end()) return;
   it->second.results.clear();
   it->second.per_round.clear();
+  it->second.stable = 0;
+  it->second.best_epsilon = 0.0;
   it->second.report.reset();
 }
 
@@ -29,6 +31,11 @@ std::size_t Collector::OnResults(const std::string& id, int round, const std::ve
     if (job.per_round.size() < static_cast<std::size_t>(round)) job.per_round.resize(round, 0);
     ++job.per_round[static_cast<std::size_t>(round - 1)];
     ++added;
+    // Kept as results come, so Progress (asked on every wake of the ranker) does not walk them.
+    if (e.force_closure()) {
+      job.best_epsilon = std::max(job.best_epsilon, e.epsilon());
+      if (e.epsilon() >= job.config.threshold) ++job.stable;
+    }
   }
   return added;
 }
@@ -56,11 +63,8 @@ std::optional<CollectedProgress> Collector::Progress(const std::string& id) cons
   const Job& job = it->second;
   CollectedProgress p;
   p.results = job.results.size();
-  for (const auto& [key, e] : job.results) {
-    if (!e.force_closure()) continue;
-    p.best_epsilon = std::max(p.best_epsilon, e.epsilon());
-    if (e.epsilon() >= job.config.threshold) ++p.stable;
-  }
+  p.stable = job.stable;
+  p.best_epsilon = job.best_epsilon;
   p.missing = Missing(job);
   p.ready = job.report && job.report->complete && p.missing == 0;
   return p;

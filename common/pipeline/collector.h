@@ -60,6 +60,8 @@ class Collector {
     planner::PlannerConfig config;
     std::map<std::pair<int, planner::CandidateId>, planner::Evaluation> results;
     std::vector<std::size_t> per_round;  // results in, by round - 1
+    std::size_t stable = 0;              // of the results, force closure with ε >= threshold
+    double best_epsilon = 0.0;           // over the force-closure results
     std::optional<PlanRounds> report;
   };
   static std::size_t Missing(const Job& job);

@@ -280,6 +280,8 @@ TEST(PipelineTest, CollectorIsReadyOnlyWithACompleteReportAndEveryResult) {
   EXPECT_EQ(r.grasps.front().epsilon, 0.5);
   collector.Reset("j");
   EXPECT_EQ(collector.Progress("j")->results, 0u);
+  EXPECT_EQ(collector.Progress("j")->stable, 0u);
+  EXPECT_EQ(collector.Progress("j")->best_epsilon, 0.0);
   EXPECT_FALSE(collector.Progress("j")->ready);
 }
 
