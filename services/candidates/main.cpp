@@ -133,6 +133,11 @@ class Candidates {
       if (!loan.info(0).valid_data) continue;
       const std::string id(transport::GetString(loan[0].job_id));
       if (finished_.count(id) > 0 || coordinator_.HasJob(id)) continue;
+      // Every request comes twice (the submitter's and the decomposer's republication).
+      if (const auto it = pending_.find(id);
+          it != pending_.end() && it->second.job && it->second.job->stamp_us == loan[0].stamp_us) {
+        continue;
+      }
       try {
         messages::Job job = messages::DecodeJobRequest(loan[0]);
         job.mesh = {};  // the workers simulate; the plan needs the tree and the config only

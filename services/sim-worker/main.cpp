@@ -88,6 +88,9 @@ class SimWorker {
         if (loan.info(0).instance_state == DDS_IST_NOT_ALIVE_DISPOSED) Forget(id, "request disposed");
         continue;
       }
+      // Every request comes twice (the submitter's and the decomposer's republication):
+      // decode (copy and check the mesh) once.
+      if (const auto it = jobs_.find(id); it != jobs_.end() && it->second.stamp_us == loan[0].stamp_us) continue;
       try {
         messages::Job job = messages::DecodeJobRequest(loan[0]);
         if (jobs_.count(id) == 0) order_.push_back(id);
