@@ -36,17 +36,6 @@ planner::PlannerConfig BenchConfig(double spacing) {
   return c;
 }
 
-messages::Job MakeMeshJob(const std::string& id, const geometry::TriangleMesh& mesh, const planner::PlannerConfig& c) {
-  messages::Job job;
-  job.job_id = id;
-  job.source = "bench";
-  job.hand = "barrett";
-  job.mesh = mesh;
-  job.config = c;
-  job.stamp_us = service::NowMicros();
-  return job;
-}
-
 // Simulations per second of the pipeline on `job`: simulated over the simulation phase
 // as the candidates service reports it on rt/dtgrasp/rounds (from the first report, made
 // when round 1 is dispatched, to the one saying the plan is complete; both stamped by
@@ -132,7 +121,7 @@ int Bench(bool quick) {
       for (int w = 1; w <= 2; ++w) {
         system.AddWorker("w" + std::to_string(w));
         std::this_thread::sleep_for(1s);  // joined before the job starts
-        rates[w - 1] = PipelineRate(client, rounds, MakeMeshJob(object + "-" + std::to_string(w), mesh, c), &sims);
+        rates[w - 1] = PipelineRate(client, rounds, MakeJob(object + "-" + std::to_string(w), mesh, "bench", c), &sims);
       }
     }
     const double overhead = rates[0] / plan_rate, scale = rates[1] / rates[0];
@@ -162,7 +151,7 @@ int Bench(bool quick) {
     service::Topics topics(participant);
     transport::Writer<dtgrasp_msg_JobRequest> writer(participant, topics.job_request, transport::qos::Jobs());
     writer.WaitForReaders(2, 30s);
-    const messages::JobRequestOut out(MakeMeshJob("big", big, BenchConfig(0.0254)));
+    const messages::JobRequestOut out(MakeJob("big", big, "bench", BenchConfig(0.0254)));
     const auto t0 = Clock::now();
     dtgrasp_msg_JobRequest sample = out.sample();
     sample.stamp_us = service::NowMicros();
@@ -189,7 +178,7 @@ int Bench(bool quick) {
     const planner::PlannerConfig c = messages::ToPlannerConfig(messages::DefaultPlanParams());
     for (const char* run : {"cold", "cached"}) {
       const auto t0 = Clock::now();
-      client.Submit(MakeMeshJob(std::string("mug-") + run, mug, c));
+      client.Submit(MakeJob(std::string("mug-") + run, mug, "bench", c));
       std::string failure;
       const auto set = client.Wait(std::string("mug-") + run, &failure);
       std::printf("%-7s %.3f s (%s)\n", run, Since(t0),

@@ -193,15 +193,22 @@ inline planner::PlannerConfig Config(planner::Mode mode) {
   return c;
 }
 
-inline messages::Job MakeJob(const std::string& id, const std::string& object, const planner::PlannerConfig& config) {
+/// A job for the Barrett hand on `mesh` (`source` names it), stamped now.
+inline messages::Job MakeJob(const std::string& id, geometry::TriangleMesh mesh, const std::string& source,
+                             const planner::PlannerConfig& config) {
   messages::Job job;
   job.job_id = id;
-  job.source = object;
+  job.source = source;
   job.hand = "barrett";
-  job.mesh = objects::MakeObject(object);
+  job.mesh = std::move(mesh);
   job.config = config;
   job.stamp_us = service::NowMicros();
   return job;
+}
+
+/// The same on the procedural object `object`.
+inline messages::Job MakeJob(const std::string& id, const std::string& object, const planner::PlannerConfig& config) {
+  return MakeJob(id, objects::MakeObject(object), object, config);
 }
 
 // The GraspSet against planner::Plan on the same mesh, tree and config in this process.
