@@ -13,7 +13,7 @@ namespace dtgrasp::cli {
 namespace {
 
 transport::Participant Join(int domain) {
-  service::UseLoopbackConfigUnlessSet();
+  service::ConfigureDds("dtgrasp");
   return transport::Participant(domain < 0 ? DDS_DOMAIN_DEFAULT : static_cast<dds_domainid_t>(domain));
 }
 

@@ -1,12 +1,17 @@
 #include "service.h"
 
+#include <netdb.h>
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <pthread.h>
 #include <signal.h>
+#include <sys/socket.h>
 
 #include <chrono>
 #include <cstdio>
 #include <ctime>
 #include <cstdlib>
+#include <algorithm>
 #include <exception>
 #include <filesystem>
 #include <stdexcept>
@@ -84,10 +89,69 @@ std::string UseLoopbackConfigUnlessSet() {
                            looked + "): set CYCLONEDDS_URI or DTGRASP_CONFIG_DIR");
 }
 
+std::vector<std::string> ResolveIPv4(const std::string& host) {
+  addrinfo hints{};
+  hints.ai_family = AF_INET;
+  hints.ai_socktype = SOCK_DGRAM;
+  addrinfo* list = nullptr;
+  std::vector<std::string> addresses;
+  if (getaddrinfo(host.c_str(), nullptr, &hints, &list) != 0) return addresses;
+  for (const addrinfo* a = list; a != nullptr; a = a->ai_next) {
+    char text[INET_ADDRSTRLEN] = {};
+    const auto* in = reinterpret_cast<const sockaddr_in*>(a->ai_addr);
+    if (inet_ntop(AF_INET, &in->sin_addr, text, sizeof text) == nullptr) continue;
+    if (std::find(addresses.begin(), addresses.end(), text) == addresses.end()) addresses.emplace_back(text);
+  }
+  freeaddrinfo(list);
+  return addresses;
+}
+
+std::string WithPeersResolved(const std::string& uri, const std::string& names, const Resolver& resolve,
+                              std::vector<std::string>* unresolved) {
+  std::vector<std::string> peers;
+  std::size_t start = 0;
+  while (start <= names.size()) {
+    std::size_t end = names.find(',', start);
+    if (end == std::string::npos) end = names.size();
+    std::string name = names.substr(start, end - start);
+    name.erase(0, name.find_first_not_of(" \t"));
+    name.erase(name.find_last_not_of(" \t") + 1);
+    start = end + 1;
+    if (name.empty()) continue;
+    const std::vector<std::string> addresses = resolve(name);
+    if (addresses.empty() && unresolved != nullptr) unresolved->push_back(name);
+    for (const std::string& a : addresses) {
+      if (std::find(peers.begin(), peers.end(), a) == peers.end()) peers.push_back(a);
+    }
+  }
+  if (peers.empty()) return uri;
+  std::string fragment = "<Discovery><Peers>";
+  for (const std::string& a : peers) fragment += "<Peer Address=\"" + a + "\"/>";
+  fragment += "</Peers></Discovery>";
+  return uri.empty() ? fragment : uri + "," + fragment;
+}
+
+std::string ConfigureDds(std::string_view process) {
+  // Once per process: a second participant must not add the same peers again.
+  static const std::string configured = [process] {
+    const std::string uri = UseLoopbackConfigUnlessSet();
+    const char* names = std::getenv("DTGRASP_DDS_PEER_HOSTS");
+    if (names == nullptr || *names == '\0') return uri;
+    std::vector<std::string> unresolved;
+    const std::string resolved = WithPeersResolved(uri, names, ResolveIPv4, &unresolved);
+    for (const std::string& name : unresolved) {
+      Log(process, "", "DTGRASP_DDS_PEER_HOSTS: " + name + " resolves to no IPv4 address now; not a peer");
+    }
+    setenv("CYCLONEDDS_URI", resolved.c_str(), 1);
+    return resolved;
+  }();
+  return configured;
+}
+
 Loop::Loop(std::string_view service, StopSignal& stop, int domain)
     : service_(service),
       stop_(stop),
-      uri_(UseLoopbackConfigUnlessSet()),
+      uri_(ConfigureDds(service)),
       participant_(domain < 0 ? DDS_DOMAIN_DEFAULT : static_cast<dds_domainid_t>(domain)),
       guard_(participant_),
       waitset_(participant_) {

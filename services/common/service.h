@@ -11,6 +11,7 @@
 #include <string>
 #include <string_view>
 #include <thread>
+#include <vector>
 
 #include "transport/waitset.h"
 
@@ -55,8 +56,30 @@ class StopSignal {
 /// Throws std::runtime_error when CYCLONEDDS_URI is unset and no such file is found.
 std::string UseLoopbackConfigUnlessSet();
 
+/// Resolves a host name to its IPv4 addresses (dotted quads, each once, in the
+/// resolver's order); none when it does not resolve.
+using Resolver = std::function<std::vector<std::string>(const std::string& host)>;
+std::vector<std::string> ResolveIPv4(const std::string& host);
+
+/// `uri` followed by a Cyclone configuration fragment with every address that the
+/// comma-separated host `names` resolve to as a unicast discovery peer (Cyclone adds the
+/// Peer elements of every part of a CYCLONEDDS_URI list to one peer list). `uri` itself
+/// when no name resolves. A name that resolves to nothing is reported in `unresolved`.
+///
+/// Why: Cyclone resolves a Peer host name once, at start, to its FIRST address only, and
+/// a scaled compose service (sim-worker with N replicas) is one name for N addresses.
+std::string WithPeersResolved(const std::string& uri, const std::string& names, const Resolver& resolve,
+                              std::vector<std::string>* unresolved = nullptr);
+
+/// The configuration every dtgrasp process joins DDS with: UseLoopbackConfigUnlessSet(),
+/// then, when DTGRASP_DDS_PEER_HOSTS names hosts (comma-separated; compose.yaml sets it to
+/// its scaled service), every IPv4 address they resolve to now added as peers
+/// (WithPeersResolved), which CYCLONEDDS_URI is set to. A name that does not resolve is
+/// logged and skipped. Call before creating the participant; returns the URI in force.
+std::string ConfigureDds(std::string_view process);
+
 /// What every service's main runs around its work: the DDS configuration
-/// (UseLoopbackConfigUnlessSet), the participant, one waitset that a guard condition
+/// (ConfigureDds), the participant, one waitset that a guard condition
 /// triggered by `stop` also wakes, and the "started" and "stopping" log lines.
 class Loop {
  public:

@@ -1,3 +1,6 @@
+# The peers added to the Cyclone configuration from DTGRASP_DDS_PEER_HOSTS (no DDS).
+dtgrasp_add_test(NAME dds_config_test SOURCES dds_config_test.cpp LIBS dtgrasp::service)
+
 # The pipeline as real processes (services from the build tree) on the loopback
 # configuration, in a private network namespace when root.
 dtgrasp_add_test(NAME pipeline_processes_test SOURCES pipeline_processes_test.cpp
