@@ -1,15 +1,20 @@
 # dtgrasp as a distributed system on one host: one container per process, all from the
 # image docker/Dockerfile builds, talking Cyclone DDS over the compose network "dds"
-# with config/cyclonedds-compose.xml (unicast discovery to the service names, no
-# multicast).
+# with config/cyclonedds-compose.xml (unicast discovery, no multicast).
 #
 #   docker compose up -d                          # services and 2 sim workers
 #   docker compose up -d --scale sim-worker=4     # 4 sim workers
-#   docker compose run --rm client dtgrasp --help # the CLI on the same DDS network
+#   docker compose run --rm client                # the live monitor (Ctrl-C leaves it)
+#   docker compose run --rm client dtgrasp workers
+#   docker compose down                           # stop; add -v to drop the volumes
 #
-# Not yet run on the machine it was written on (no container engine there); tests/deploy
-# checks it statically: every command's binary and options exist, every mounted file is
-# in the repository, CYCLONEDDS_URI names the mounted configuration, sim-worker scales.
+# Podman (podman-compose 1.0.3, Debian 12), as scripts/test-compose runs it: it ignores
+# `profiles` and `--scale`, so name the services and set the replicas instead:
+#
+#   DTGRASP_SIM_WORKERS=4 podman-compose up -d decomposer candidates ranker sim-worker
+#
+# Run for real with podman by scripts/test-compose (tests/compose/README.md); checked
+# statically by tests/deploy/compose_test.
 name: dtgrasp
 
 # The Cyclone configuration, read-only, where CYCLONEDDS_URI points.
@@ -31,29 +36,26 @@ x-dtgrasp: &dtgrasp
     CYCLONEDDS_URI: file:///etc/dtgrasp/cyclonedds.xml
   volumes:
     - *dds-config
+  networks:
+    - dds
 
 services:
-  # The three services have fixed addresses: Cyclone resolves the peer names once, when
-  # a process starts, so a service restarted by its restart policy must come back at the
-  # address the others resolved. Each starts after the ones before it (depends_on), so
-  # it finds them by name and they find it through its announcements.
+  # Discovery (config/cyclonedds-compose.xml): every process has decomposer, candidates
+  # and ranker as its unicast peers, by name. Each of these starts after the ones before
+  # it (depends_on), so it finds them by name and they find it through its announcements;
+  # one restarted by its restart policy announces itself again from wherever it comes
+  # back, so no fixed addresses are needed.
   decomposer:
     <<: *dtgrasp
     command: ["dtgrasp-decomposer", "--cache", "/cache"]
     volumes:
       - *dds-config
       - cache:/cache
-    networks:
-      dds:
-        ipv4_address: 10.213.80.10
 
   candidates:
     <<: *dtgrasp
     command: ["dtgrasp-candidates"]
     depends_on: [decomposer]
-    networks:
-      dds:
-        ipv4_address: 10.213.80.11
 
   ranker:
     <<: *dtgrasp
@@ -62,42 +64,33 @@ services:
     volumes:
       - *dds-config
       - results:/results
-    networks:
-      dds:
-        ipv4_address: 10.213.80.12
 
   # Scaled: no container_name, no ports, no fixed address. Each replica's worker id is
-  # its default, <container host name>-<pid>, unique per container.
+  # its default, <container host name>-<pid>, unique per container. The workers announce
+  # themselves to the three services; they need not find each other.
   sim-worker:
     <<: *dtgrasp
     command: ["dtgrasp-sim-worker", "--slots", "2"]
     depends_on: [decomposer, candidates, ranker]
     deploy:
-      replicas: 2
-    networks:
-      - dds
+      replicas: ${DTGRASP_SIM_WORKERS:-2}
 
-  # The CLI, on demand: docker compose run --rm client dtgrasp SUBCOMMAND ...
-  # It shares the candidates container's network (and address), to which every worker
-  # announces itself, so it finds the scaled workers too (DDS readers of its job
-  # requests); a name for each replica would resolve to one of them only.
+  # The CLI, on demand: docker compose run --rm client [dtgrasp SUBCOMMAND ...]
+  # (default: the live monitor). To see the workers too (monitor, workers), it adds the
+  # address of every sim-worker replica as a peer when it starts
+  # (DTGRASP_DDS_PEER_HOSTS): Cyclone itself would resolve the one name to one replica.
   client:
     <<: *dtgrasp
     profiles: [client]
     restart: "no"
     command: ["dtgrasp", "monitor"]
-    depends_on: [candidates]
-    network_mode: "service:candidates"
+    depends_on: [decomposer, candidates, ranker]
+    environment:
+      CYCLONEDDS_URI: file:///etc/dtgrasp/cyclonedds.xml
+      DTGRASP_DDS_PEER_HOSTS: sim-worker
 
 networks:
-  dds:
-    ipam:
-      config:
-        # A private /24 for the services' fixed addresses; the workers take theirs from
-        # the upper half. Change the subnet and the three addresses together if it
-        # collides with a network of the host.
-        - subnet: 10.213.80.0/24
-          ip_range: 10.213.80.128/25
+  dds: {}
 
 volumes:
   # The ranker's archives (<job>/grasps.json, grasps.pb) and the decomposer's cache.

@@ -49,12 +49,13 @@
                each after the ones before it, so every process finds those started
                before it and they find it through its announcements (Cyclone adds a
                participant it hears from to the addresses it announces itself to);
-             - the services have fixed addresses in compose.yaml, so one restarted by
-               its restart policy comes back where the others keep looking for it;
+               a service restarted at another address announces itself again, so the
+               others find it there;
              - the scaled sim-worker replicas share one name, which would resolve to
                one of them only: they are not peers here, they announce themselves to
-               the three services; the client shares the candidates container's
-               address, where every worker announces itself too. -->
+               the three services. A client that must see them (dtgrasp monitor,
+               workers) sets DTGRASP_DDS_PEER_HOSTS=sim-worker: dtgrasp then resolves
+               the name to every replica's address and adds each as a peer. -->
         <Peer Address="decomposer"/>
         <Peer Address="candidates"/>
         <Peer Address="ranker"/>

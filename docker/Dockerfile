@@ -7,14 +7,22 @@
 # Stage 1 builds with the same scripts as a developer machine; stage 2 holds only the
 # installed tree and the runtime shared libraries it links (checked with ldd below).
 
-FROM debian:bookworm AS build
+# Stage "toolchain": every Debian package the project builds with (apt-get), a stage of
+# its own that only a change of scripts/bootstrap rebuilds (a source change rebuilds
+# from stage "build" on); scripts/test-compose tags it to keep it as the cache.
+FROM debian:bookworm AS toolchain
 WORKDIR /src
+COPY scripts/bootstrap scripts/bootstrap
+RUN scripts/bootstrap
+
+FROM toolchain AS build
+# Marks the build stage's images, which nothing needs once the runtime stage has its
+# files (scripts/test-compose prunes them by this label).
+LABEL org.dtgrasp.stage=build
 COPY . .
-# Every Debian package the project builds with (apt-get), then the normal Release build
-# without the test suite, installed into /opt/dtgrasp: bin/ (the five binaries),
-# share/dtgrasp/hands, share/dtgrasp/config, share/doc/dtgrasp.
-RUN scripts/bootstrap \
- && DTGRASP_BUILD_DIR=/src/build DTGRASP_CMAKE_ARGS="-DDTGRASP_BUILD_TESTS=OFF" scripts/build \
+# The normal Release build without the test suite, installed into /opt/dtgrasp: bin/ (the
+# five binaries), share/dtgrasp/hands, share/dtgrasp/config, share/doc/dtgrasp.
+RUN DTGRASP_BUILD_DIR=/src/build DTGRASP_CMAKE_ARGS="-DDTGRASP_BUILD_TESTS=OFF" scripts/build \
  && cmake --install /src/build --prefix /opt/dtgrasp
 
 FROM debian:bookworm
@@ -34,6 +42,7 @@ RUN apt-get update \
       liburdfdom-model3.0 \
       libconsole-bridge1.0 \
       libyaml-cpp0.7 \
+      liboctomap1.9 \
  && rm -rf /var/lib/apt/lists/*
 COPY --from=build /opt/dtgrasp /opt/dtgrasp
 # Fail the image build, not a container later, when a library is missing.

@@ -1,7 +1,8 @@
 // The deployment files, checked without a container engine and without DDS:
 // compose.yaml (every command names an installed binary and options that binary has,
 // every mounted file is in the repository, CYCLONEDDS_URI names a mounted file, the
-// sim workers scale, the Cyclone peers are the services with fixed addresses),
+// sim workers scale, the Cyclone peers are the services and the client finds every
+// worker), tests/compose/compose.test.yaml (only the network internal and a client),
 // docker/Dockerfile (its runtime stage installs no -dev package and every library the
 // binaries link) and the Cyclone configurations (well-formed; the compose and network
 // ones use one interface that is not lo and no multicast).
@@ -157,6 +158,10 @@ std::vector<Mount> Mounts(const YAML::Node& service) {
   return out;
 }
 
+std::string WithoutCommentsOf(const std::string& xml) {
+  return std::regex_replace(xml, std::regex(R"(<!--[\s\S]*?-->)"), "");
+}
+
 std::map<std::string, std::string> Environment(const YAML::Node& service) {
   std::map<std::string, std::string> out;
   const YAML::Node env = service["environment"];
@@ -263,7 +268,11 @@ TEST(ComposeTest, SimWorkersScale) {
   }
   EXPECT_FALSE(worker["network_mode"]);
   ASSERT_TRUE(worker["deploy"] && worker["deploy"]["replicas"]);
-  EXPECT_GE(worker["deploy"]["replicas"].as<int>(), 2);
+  // An integer, or ${DTGRASP_SIM_WORKERS:-N} (podman-compose 1.0.3 has no --scale).
+  const std::string replicas = worker["deploy"]["replicas"].as<std::string>();
+  std::smatch m;
+  ASSERT_TRUE(std::regex_match(replicas, m, std::regex(R"((\d+)|\$\{DTGRASP_SIM_WORKERS:-(\d+)\})"))) << replicas;
+  EXPECT_GE(std::stoi(m[1].matched ? m[1].str() : m[2].str()), 2);
   // Its worker id is the default (host name and pid), unique per container.
   for (const YAML::Node& a : worker["command"]) EXPECT_NE(a.as<std::string>(), "--id");
 }
@@ -286,11 +295,11 @@ TEST(ComposeTest, TheRankerArchivesIntoANamedVolume) {
   EXPECT_TRUE(mounted) << results << " is not a named volume";
 }
 
-// Cyclone's peers in the compose configuration are services with fixed addresses (a
-// restarted service comes back where the others look for it), and the client shares the
-// network of one of them.
-TEST(ComposeTest, TheCyclonePeersAreServicesWithFixedAddresses) {
-  const std::string xml = Read(kSource / "config/cyclonedds-compose.xml");
+// Cyclone's peers in the compose configuration are the three unscaled services, by
+// name; nothing depends on fixed addresses (podman-compose 1.0.3 ignores them); the
+// client adds every sim-worker replica's address (DTGRASP_DDS_PEER_HOSTS) to see them.
+TEST(ComposeTest, TheCyclonePeersAreTheServicesAndTheClientFindsEveryWorker) {
+  const std::string xml = WithoutCommentsOf(Read(kSource / "config/cyclonedds-compose.xml"));
   const std::regex peer(R"re(<Peer\s+Address="([^"]*)")re");
   const auto services = Services();
   std::set<std::string> peers;
@@ -298,16 +307,35 @@ TEST(ComposeTest, TheCyclonePeersAreServicesWithFixedAddresses) {
     const std::string name = (*it)[1];
     peers.insert(name);
     ASSERT_TRUE(services.count(name)) << name << " is not a compose service";
-    bool fixed = false;
-    if (services.at(name)["networks"].IsMap()) {
-      for (const auto& kv : services.at(name)["networks"]) fixed = fixed || bool(kv.second["ipv4_address"]);
-    }
-    EXPECT_TRUE(fixed) << name << " has no fixed address";
   }
   EXPECT_EQ(peers, (std::set<std::string>{"decomposer", "candidates", "ranker"}));
-  const std::string mode = services.at("client")["network_mode"].as<std::string>("");
-  ASSERT_EQ(mode.rfind("service:", 0), 0u) << "the client shares a service's network";
-  EXPECT_TRUE(peers.count(mode.substr(8))) << mode;
+  for (const auto& [name, service] : services) {
+    SCOPED_TRACE(name);
+    EXPECT_FALSE(service["network_mode"]) << "podman-compose 1.0.3 cannot combine it with the compose network";
+    if (service["networks"].IsMap()) {
+      for (const auto& kv : service["networks"]) EXPECT_FALSE(kv.second["ipv4_address"]) << "ignored by podman-compose";
+    }
+  }
+  EXPECT_EQ(Environment(services.at("client"))["DTGRASP_DDS_PEER_HOSTS"], "sim-worker");
+}
+
+// The test override changes nothing a user runs: it only marks the network internal and
+// adds a client of its own.
+TEST(ComposeTest, TheTestOverrideOnlyMakesTheNetworkInternalAndAddsAClient) {
+  const YAML::Node override_ = YAML::LoadFile((kSource / "tests/compose/compose.test.yaml").string());
+  std::set<std::string> top;
+  for (const auto& kv : override_) top.insert(kv.first.as<std::string>());
+  EXPECT_EQ(top, (std::set<std::string>{"networks", "services"}));
+  ASSERT_TRUE(override_["networks"]["dds"]);
+  EXPECT_TRUE(override_["networks"]["dds"]["internal"].as<bool>());
+  EXPECT_EQ(override_["networks"].size(), 1u);
+  EXPECT_TRUE(Compose()["networks"]["dds"]) << "the override's network is compose.yaml's";
+  ASSERT_EQ(override_["services"].size(), 1u);
+  for (const auto& kv : override_["services"]) {
+    const std::string name = kv.first.as<std::string>();
+    EXPECT_FALSE(Compose()["services"][name]) << name << " overrides a service of compose.yaml";
+    EXPECT_EQ(kv.second["image"].as<std::string>(""), Services().at("candidates")["image"].as<std::string>());
+  }
 }
 
 // --- docker/Dockerfile ---
@@ -385,7 +413,8 @@ TEST(DockerfileTest, RunsAsANonRootUserWithTheBinariesOnThePath) {
   const std::string text = Read(kSource / "docker/Dockerfile");
   const std::string runtime = text.substr(text.rfind("\nFROM "));
   EXPECT_NE(runtime.find("\nFROM debian:bookworm"), std::string::npos);
-  EXPECT_NE(text.find("FROM debian:bookworm AS build"), std::string::npos);
+  EXPECT_NE(text.find("FROM debian:bookworm AS toolchain"), std::string::npos);
+  EXPECT_NE(text.find("FROM toolchain AS build"), std::string::npos);
   EXPECT_NE(runtime.find("COPY --from=build /opt/dtgrasp /opt/dtgrasp"), std::string::npos);
   EXPECT_NE(runtime.find("ENV PATH=/opt/dtgrasp/bin:$PATH"), std::string::npos);
   const std::regex user(R"(\nUSER\s+(\S+))");
@@ -398,10 +427,6 @@ TEST(DockerfileTest, RunsAsANonRootUserWithTheBinariesOnThePath) {
 }
 
 // --- the Cyclone configurations ---
-
-std::string WithoutComments(const std::string& xml) {
-  return std::regex_replace(xml, std::regex(R"(<!--[\s\S]*?-->)"), "");
-}
 
 TEST(CycloneConfigTest, AllAreWellFormed) {
   for (const char* c : {"cyclonedds-local.xml", "cyclonedds-compose.xml", "cyclonedds-network.xml"}) {
@@ -416,7 +441,7 @@ TEST(CycloneConfigTest, AllAreWellFormed) {
 TEST(CycloneConfigTest, ComposeAndNetworkUseOneInterfaceThatIsNotLoAndNoMulticast) {
   for (const char* c : {"cyclonedds-compose.xml", "cyclonedds-network.xml"}) {
     SCOPED_TRACE(c);
-    const std::string xml = WithoutComments(Read(kSource / "config" / c));
+    const std::string xml = WithoutCommentsOf(Read(kSource / "config" / c));
     EXPECT_TRUE(std::regex_search(xml, std::regex(R"(<AllowMulticast>\s*false\s*</AllowMulticast>)")));
     EXPECT_TRUE(std::regex_search(xml, std::regex(R"(<EnableMulticastLoopback>\s*false\s*</EnableMulticastLoopback>)")));
     const std::regex interface(R"re(<NetworkInterface\s+name="([^"]*)"\s+multicast="false"\s*/>)re");
@@ -432,7 +457,7 @@ TEST(CycloneConfigTest, ComposeAndNetworkUseOneInterfaceThatIsNotLoAndNoMulticas
   }
   // The network one takes interface and peers from the environment, and refuses to start
   // without them (${NAME:?...}) rather than fall back on Cyclone's defaults.
-  const std::string network = WithoutComments(Read(kSource / "config/cyclonedds-network.xml"));
+  const std::string network = WithoutCommentsOf(Read(kSource / "config/cyclonedds-network.xml"));
   EXPECT_NE(network.find("name=\"${DTGRASP_DDS_INTERFACE:?"), std::string::npos);
   EXPECT_NE(network.find("Address=\"${DTGRASP_DDS_PEERS:?"), std::string::npos);
 }
