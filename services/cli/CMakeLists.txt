@@ -15,6 +15,8 @@ add_executable(dtgrasp
   decompose.cpp
   quality.cpp
   evaluate.cpp
+  pose_option.cpp
+  make_scene.cpp
   plan_options.cpp
   grasp_table.cpp
   plan.cpp
@@ -25,7 +27,7 @@ add_executable(dtgrasp
   monitor.cpp
   up.cpp
 )
-target_link_libraries(dtgrasp PRIVATE dtgrasp_cli_views dtgrasp::geometry dtgrasp::objects dtgrasp::archive dtgrasp::cache dtgrasp::superquadric dtgrasp::quality dtgrasp::sim dtgrasp::planner dtgrasp::hand dtgrasp::messages dtgrasp::service CLI11::CLI11 Threads::Threads)
+target_link_libraries(dtgrasp PRIVATE dtgrasp_cli_views dtgrasp::geometry dtgrasp::objects dtgrasp::archive dtgrasp::cache dtgrasp::superquadric dtgrasp::quality dtgrasp::sim dtgrasp::planner dtgrasp::hand dtgrasp::messages dtgrasp::service dtgrasp::environment CLI11::CLI11 Threads::Threads)
 
 include(GNUInstallDirs)
 install(TARGETS dtgrasp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -8,6 +8,7 @@ namespace dtgrasp::cli {
 
 void RegisterInspect(CLI::App& app);
 void RegisterMakeObject(CLI::App& app);
+void RegisterMakeScene(CLI::App& app);
 void RegisterDecompose(CLI::App& app);
 void RegisterQuality(CLI::App& app);
 void RegisterEvaluate(CLI::App& app);

@@ -13,6 +13,7 @@
 #include "archive/archive.h"
 #include "archive/grasp.h"
 #include "commands.h"
+#include "pose_option.h"
 #include "shared_options.h"
 #include "geometry/mesh_io.h"
 #include "hand/hand_model.h"
@@ -32,37 +33,6 @@ struct EvaluateOptions {
   bool volume = false;
   bool json = false;
 };
-
-// 7 numbers: x,y,z,qw,qx,qy,qz; 12 numbers: x,y,z and R_OH row-major (exact, as
-// grasps.json's R_OH_start: a quaternion rounds).
-Eigen::Isometry3d PoseFromList(const std::vector<double>& v) {
-  if (v.size() != 7 && v.size() != 12) {
-    throw std::invalid_argument("--pose needs 7 numbers x,y,z,qw,qx,qy,qz or 12 numbers x,y,z,r00,r01,...,r22 "
-                                "(metres; unit quaternion or rotation matrix row-major), got " +
-                                std::to_string(v.size()));
-  }
-  for (double x : v)
-    if (!std::isfinite(x)) throw std::invalid_argument("--pose has a non-finite number");
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
-  if (v.size() == 12) {
-    Eigen::Matrix3d R;
-    R << v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10], v[11];
-    if (!(R.transpose() * R).isApprox(Eigen::Matrix3d::Identity(), 1e-6) || R.determinant() < 0.0) {
-      throw std::invalid_argument("--pose rotation matrix is not a rotation (R^T R != I or det < 0)");
-    }
-    X.linear() = R;
-    return X;
-  }
-  Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
-  if (std::abs(q.norm() - 1.0) > 1e-3) {
-    throw std::invalid_argument("--pose quaternion (qw,qx,qy,qz) has norm " + std::to_string(q.norm()) +
-                                ", not 1");
-  }
-  q.normalize();
-  X.linear() = q.toRotationMatrix();
-  return X;
-}
 
 // --spread-deg in radians, checked in the degrees the user typed: not finite or outside
 // the hand's spread range is an error naming the value and the range in degrees.
@@ -140,7 +110,7 @@ void RegisterEvaluate(CLI::App& app) {
     const sim::SimModel model(hand, std::move(loaded.mesh));
     sim::SimData data(model);
     sim::EvalRequest request;
-    request.X_OH = PoseFromList(opts->pose);
+    request.X_OH = PoseFromList(opts->pose, "--pose");
     if (opts->spread_deg) request.spread = SpreadFromDegrees(*opts->spread_deg, model.hand());
     request.mu = opts->mu;
     request.compute_volume = opts->volume;

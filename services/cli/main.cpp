@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "dtgrasp 0.1.0");
   dtgrasp::cli::RegisterInspect(app);
   dtgrasp::cli::RegisterMakeObject(app);
+  dtgrasp::cli::RegisterMakeScene(app);
   dtgrasp::cli::RegisterDecompose(app);
   dtgrasp::cli::RegisterQuality(app);
   dtgrasp::cli::RegisterEvaluate(app);

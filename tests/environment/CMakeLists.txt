@@ -1,0 +1,1 @@
+dtgrasp_add_test(NAME environment_test SOURCES environment_test.cpp LIBS dtgrasp::environment dtgrasp::objects)
