@@ -14,6 +14,18 @@ void ToProto(const Eigen::Vector3d& v, Vector3* out) {
 
 Eigen::Vector3d FromProto(const Vector3& v) { return {v.x(), v.y(), v.z()}; }
 
+double Finite(double value, const std::string& field) {
+  if (!std::isfinite(value)) {
+    throw std::invalid_argument(field + " = " + std::to_string(value) + " is not finite");
+  }
+  return value;
+}
+
+Eigen::Vector3d Finite(const Eigen::Vector3d& v, const std::string& field) {
+  if (!v.allFinite()) throw std::invalid_argument(field + " has a non-finite coordinate");
+  return v;
+}
+
 void ToProto(const Eigen::Isometry3d& X_AB, Pose* out) {
   ToProto(Eigen::Vector3d(X_AB.translation()), out->mutable_position());
   const Eigen::Quaterniond q(X_AB.rotation());
@@ -55,6 +67,14 @@ Eigen::Isometry3d FromProto(const Pose& pose) {
   X.linear() = q.toRotationMatrix();
   X.translation() = p;
   return X;
+}
+
+Eigen::Isometry3d FromProto(const Pose& pose, const std::string& field) {
+  try {
+    return FromProto(pose);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(field + ": " + e.what());
+  }
 }
 
 MeshSummary ToProto(const geometry::MeshSummary& s) {

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <string>
 
 #include "archive.pb.h"
 #include "geometry/summary.h"
@@ -13,11 +14,17 @@ namespace dtgrasp::archive {
 void ToProto(const Eigen::Vector3d& v, Vector3* out);
 Eigen::Vector3d FromProto(const Vector3& v);
 
+/// `value`; throws std::invalid_argument "<field> = <value> is not finite" unless it is.
+double Finite(double value, const std::string& field);
+Eigen::Vector3d Finite(const Eigen::Vector3d& v, const std::string& field);
+
 /// A rigid transform as position + unit quaternion.
 void ToProto(const Eigen::Isometry3d& X_AB, Pose* out);
 /// Throws std::invalid_argument for a non-finite pose or a quaternion whose norm is not
 /// within 1e-6 of 1 (it is normalised when within).
 Eigen::Isometry3d FromProto(const Pose& pose);
+/// The same, its error prefixed with `field` ("grasps[2].result.X_OH: pose: ...").
+Eigen::Isometry3d FromProto(const Pose& pose, const std::string& field);
 
 /// The summary `dtgrasp inspect --json` prints.
 MeshSummary ToProto(const geometry::MeshSummary& summary);
