@@ -10,4 +10,4 @@ add_library(dtgrasp::messages ALIAS dtgrasp_messages)
 target_include_directories(dtgrasp_messages PUBLIC ${PROJECT_SOURCE_DIR}/common)
 target_link_libraries(dtgrasp_messages
   PUBLIC dtgrasp::transport dtgrasp::pipeline dtgrasp::planner dtgrasp::sim dtgrasp::superquadric dtgrasp::geometry
-         dtgrasp::hand dtgrasp::idl)
+         dtgrasp::hand dtgrasp::archive dtgrasp::idl)

@@ -1,5 +1,6 @@
 #include "messages/results.h"
 
+#include "archive/plan.h"
 #include "messages/internal.h"
 #include "messages/work.h"
 #include "transport/sequence.h"
@@ -214,6 +215,40 @@ GraspSet DecodeGraspSet(const dtgrasp_msg_GraspSet& m) {
   g.archive_path = internal::String(m.archive_path, "GraspSet.archive_path", false);
   g.stamp_us = m.stamp_us;
   return g;
+}
+
+GraspSet DoneGraspSet(const std::string& job_id, planner::PlanResult result, const std::string& mesh_hash,
+                      const std::string& archive_path) {
+  GraspSet set;
+  set.job_id = job_id;
+  set.state = JobState::kDone;
+  set.stats = std::move(result.stats);
+  set.mesh_hash = mesh_hash;
+  set.grasps = std::move(result.grasps);
+  set.archive_path = archive_path;
+  set.message = std::to_string(set.stats.distinct) + " distinct grasps, " +
+                std::to_string(set.stats.distinct_stable) + " stable";
+  return set;
+}
+
+GraspSet DoneGraspSet(const archive::GraspPlan& plan, const std::string& archive_path) {
+  return DoneGraspSet(plan.job_id(), archive::FromProto(plan), plan.input_hash(), archive_path);
+}
+
+JobStatus DoneStatus(const GraspSet& set, int planned_rounds) {
+  JobStatus s;
+  s.job_id = set.job_id;
+  s.state = JobState::kDone;
+  s.best_quality = set.stats.best_epsilon;
+  s.candidates_generated = set.stats.generated;
+  s.candidates_simulated = set.stats.simulated;
+  s.grasps_stable = set.stats.stable;
+  s.level_count = planned_rounds;
+  for (const planner::LevelStats& l : set.stats.levels) {
+    s.levels.push_back({l.level, l.generated, l.simulated, l.stable, l.best_epsilon});
+  }
+  s.message = set.message + (set.archive_path.empty() ? "" : "; archive " + set.archive_path);
+  return s;
 }
 
 }  // namespace dtgrasp::messages

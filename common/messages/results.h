@@ -12,6 +12,10 @@
 #include "planner/planner.h"
 #include "sim/sim.h"
 
+namespace dtgrasp::archive {
+class GraspPlan;
+}  // namespace dtgrasp::archive
+
 namespace dtgrasp::messages {
 
 /// One EvalResult sample borrowing copies of the result's joints, fingers and contacts.
@@ -94,5 +98,20 @@ class GraspSetOut {
 
 /// Throws BadSample (empty job_id, a state other than done or failed, a bad grasp).
 GraspSet DecodeGraspSet(const dtgrasp_msg_GraspSet& sample);
+
+/// The GraspSet of a job the ranker finished: done, `result`'s totals (levels included,
+/// for DoneStatus) and grasps, the message "N distinct grasps, M stable"; stamp_us 0.
+GraspSet DoneGraspSet(const std::string& job_id, planner::PlanResult result, const std::string& mesh_hash,
+                      const std::string& archive_path);
+
+/// The same from the job's archive as the ranker writes it (`plan` its grasps.pb,
+/// `archive_path` its directory): equal to the GraspSet it published when the job
+/// finished, field for field, but stamp_us (0). Throws std::invalid_argument as
+/// archive::FromProto(GraspPlan) does.
+GraspSet DoneGraspSet(const archive::GraspPlan& plan, const std::string& archive_path);
+
+/// The JobStatus DONE of the job of `set` (from DoneGraspSet; `planned_rounds` the rounds
+/// it had at most): the totals, the levels, the message and where the archive is.
+JobStatus DoneStatus(const GraspSet& set, int planned_rounds);
 
 }  // namespace dtgrasp::messages

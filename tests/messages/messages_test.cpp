@@ -9,8 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "archive.pb.h"
+#include "archive/archive.h"
+#include "archive/plan.h"
 #include "fixture/eval_result.h"
 #include "fixture/fixture.h"
+#include "fixture/grasp_set.h"
 #include "hand/hand_model.h"
 #include "messages/job.h"
 #include "messages/results.h"
@@ -27,11 +31,7 @@ namespace {
 const double kNan = std::numeric_limits<double>::quiet_NaN();
 
 void ExpectSame(const planner::Candidate& a, const planner::Candidate& b) {
-  EXPECT_EQ(a.id, b.id);
-  EXPECT_EQ(a.level, b.level);
-  EXPECT_TRUE(a.p_OA == b.p_OA && a.nhat_OA == b.nhat_OA && a.approach_O == b.approach_O && a.thumb_O == b.thumb_O);
-  EXPECT_TRUE(a.X_OH.matrix() == b.X_OH.matrix());
-  EXPECT_EQ(a.spread, b.spread);
+  testing::ExpectBitwiseEqual(a, b);
 }
 
 void ExpectSame(const sim::EvalResult& a, const sim::EvalResult& b) { testing::ExpectBitwiseEqual(a, b); }
@@ -429,28 +429,46 @@ TEST(ResultsTest, GraspSetRoundTripsBitForBit) {
   GraspSet g{"job-7", JobState::kDone, "", plan.stats, "hash", plan.grasps, "/var/dtgrasp/job-7", 3};
   const GraspSetOut out(g);
   const GraspSet back = DecodeGraspSet(out.sample());
-  EXPECT_EQ(back.state, JobState::kDone);
-  EXPECT_EQ(back.archive_path, g.archive_path);
-  EXPECT_EQ(back.stats.simulated, plan.stats.simulated);
-  EXPECT_EQ(back.stats.distinct, plan.stats.distinct);
-  EXPECT_EQ(back.stats.best_epsilon, plan.stats.best_epsilon);
-  ASSERT_EQ(back.grasps.size(), plan.grasps.size());
-  for (std::size_t i = 0; i < plan.grasps.size(); ++i) {
-    const planner::Grasp &a = plan.grasps[i], &b = back.grasps[i];
-    EXPECT_EQ(a.rank, b.rank);
-    EXPECT_EQ(a.id, b.id);
-    EXPECT_EQ(a.level, b.level);
-    EXPECT_EQ(a.node, b.node);
-    EXPECT_EQ(a.epsilon, b.epsilon);
-    EXPECT_EQ(a.volume, b.volume);
-    EXPECT_EQ(a.stable, b.stable);
-    EXPECT_EQ(a.cluster_size, b.cluster_size);
-    ExpectSame(a.candidate, b.candidate);
-    ExpectSame(a.result, b.result);
-  }
+  testing::ExpectBitwiseEqual(back, g);
+  EXPECT_EQ(back.stamp_us, 3);
   dtgrasp_msg_GraspSet bad = out.sample();
   bad.state = dtgrasp_msg_JOB_RANKING;
   DTGRASP_EXPECT_THROWS_MESSAGE(DecodeGraspSet(bad), BadSample, "GraspSet.state = ranking is neither done nor failed");
+}
+
+// What a restarted ranker republishes: the GraspSet and JobStatus DONE it published when
+// the job finished, from the archive it wrote then.
+TEST(ResultsTest, AFinishedJobsArchiveGivesItsGraspSetAndStatusBitForBit) {
+  const BoxPlan& box = Box();
+  ASSERT_FALSE(box.result.grasps.empty());
+  ASSERT_TRUE(box.result.grasps[0].volume) << "the plan computes no volumes to test on";
+  ASSERT_FALSE(box.result.grasps[0].result.fingers.empty());
+  ASSERT_FALSE(box.result.grasps[0].result.contacts.empty());
+  const std::string path = "/var/dtgrasp/results/job-8";
+  const GraspSet published = DoneGraspSet("job-8", box.result, "0123456789abcdef", path);
+  EXPECT_EQ(published.message, std::to_string(box.result.stats.distinct) + " distinct grasps, " +
+                                   std::to_string(box.result.stats.distinct_stable) + " stable");
+  archive::GraspPlan plan =
+      archive::ToProto(*box.model, box.tree, box.config, box.result, "0123456789abcdef", "box");
+  plan.set_job_id("job-8");
+  const testing::TempDir dir;
+  archive::WriteBinary(dir / "grasps.pb", plan);
+  archive::GraspPlan read;
+  archive::ReadBinary(dir / "grasps.pb", &read);
+  const GraspSet republished = DoneGraspSet(read, path);
+  testing::ExpectBitwiseEqual(republished, published);
+  // And as every reader decodes them.
+  testing::ExpectBitwiseEqual(DecodeGraspSet(GraspSetOut(republished).sample()),
+                              DecodeGraspSet(GraspSetOut(published).sample()));
+
+  EXPECT_EQ(archive::PlannedRounds(read), 1);  // mode level=1
+  const JobStatus status = DoneStatus(published, 1);
+  EXPECT_EQ(status.job_id, "job-8");
+  EXPECT_EQ(status.level_count, 1);
+  EXPECT_EQ(status.candidates_simulated, box.result.stats.simulated);
+  EXPECT_EQ(status.message, published.message + "; archive " + path);
+  EXPECT_EQ(status.levels.size(), box.result.stats.levels.size());
+  testing::ExpectEqualDone(DoneStatus(republished, archive::PlannedRounds(read)), status);
 }
 
 }  // namespace
