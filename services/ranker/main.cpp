@@ -1,4 +1,4 @@
-// dtgrasp-ranker [--results DIR] [--domain N]
+// dtgrasp-ranker [--results DIR] [--republish N] [--domain N]
 //
 // Collects every job's simulation results by (round, candidate) — a duplicate is
 // harmless, nothing is counted twice (pipeline::Collector) — and publishes its JobStatus
@@ -11,8 +11,16 @@
 // A ranker restarted mid-job has lost the results it had: when results of rounds the
 // candidates service reports complete stay missing, it asks a replay (JobControl), and
 // the job is planned again from its first round — the same grasps, since results are
-// deterministic. Not yet: finished jobs are not republished after a restart (their
-// archives are on disk).
+// deterministic.
+//
+// At start it republishes what it had finished: for each of the N newest archives in DIR
+// (--republish, default 100, 0 for none; by the mtime of grasps.pb) the job's GraspSet,
+// equal to the one published when the job finished but for its stamp, and its JobStatus
+// DONE, and takes the job as finished, so that its request, still published by a
+// submitter, does not start it again. An archive that cannot be republished (no or an
+// unreadable grasps.pb, the archive of another job than its directory names, one written
+// by an older dtgrasp) is logged and skipped. Older archives are not republished: a
+// request of one of their jobs plans it again.
 
 #include <CLI/CLI.hpp>
 
@@ -23,6 +31,7 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <stdexcept>
 #include <string>
 
 #include "archive/archive.h"
@@ -53,6 +62,7 @@ constexpr int kMaxReplays = 2;
 
 struct Options {
   std::string results = "results";
+  int republish = 100;
   int domain = -1;
 };
 
@@ -70,6 +80,32 @@ class Ranker {
         control_(participant, topics_.job_control, transport::qos::State()),
         grasps_(participant, topics_.grasp_set, transport::qos::State()) {}
 
+  /// Publishes again the GraspSet and JobStatus DONE of the jobs archived in the results
+  /// directory, the options_.republish newest, and takes them as finished. Before the
+  /// first Drain, so that no request of theirs starts them again. A damaged or foreign
+  /// archive is logged and skipped.
+  void Republish() {
+    archive::ArchiveScan scan;
+    try {
+      scan = archive::ScanArchives(options_.results, static_cast<std::size_t>(options_.republish));
+    } catch (const std::exception& e) {
+      service::Log(kName, "", std::string("no archive republished: ") + e.what());
+      return;
+    }
+    for (const auto& [dir, why] : scan.skipped) {
+      service::Log(kName, dir.filename().string(), "not republished: " + dir.string() + ": " + why);
+    }
+    std::size_t republished = 0;
+    for (const std::filesystem::path& dir : scan.newest) republished += Republish(dir) ? 1 : 0;
+    std::string summary =
+        "republished " + std::to_string(republished) + " finished jobs of " + options_.results;
+    if (scan.older > 0) {
+      summary += "; " + std::to_string(scan.older) + " older ones not (--republish " +
+                 std::to_string(options_.republish) + ")";
+    }
+    if (republished > 0 || scan.older > 0) service::Log(kName, "", summary);
+  }
+
   void AttachTo(transport::Waitset& waitset) {
     waitset.Attach(requests_);
     waitset.Attach(trees_);
@@ -82,7 +118,11 @@ class Ranker {
     for (auto loan = requests_.Take(1); !loan.empty(); loan = requests_.Take(1)) {
       if (!loan.info(0).valid_data) continue;
       const std::string id(transport::GetString(loan[0].job_id));
-      if (finished_.count(id) > 0 || jobs_.count(id) > 0) continue;
+      if (finished_.count(id) > 0) {
+        service::Log(kName, id, "request ignored: the job is finished");  // a submitter's, after a restart
+        continue;
+      }
+      if (jobs_.count(id) > 0) continue;
       try {
         messages::Job job = messages::DecodeJobRequest(loan[0]);
         collector_.StartJob(id, job.config);
@@ -226,47 +266,51 @@ class Ranker {
 
   void Finish(const std::string& id) {
     Job& job = jobs_.at(id);
-    messages::JobStatus s;
-    s.job_id = id;
-    s.state = messages::JobState::kRanking;
-    s.stamp_us = service::NowMicros();
-    Write(s);
+    service::PublishStatus(status_, id, messages::JobState::kRanking, "");
     messages::GraspSet set;
-    set.job_id = id;
     try {
       planner::PlanResult result = collector_.Finish(id);
       const auto hand = std::make_shared<const hand::HandModel>(hand::HandModel::Load(hand::HandConfigPath(job.job.hand)));
       const sim::SimModel model(hand, std::move(job.job.mesh));
       if (job.job.config.compute_volume) planner::AddVolumes(model, result, 1);
-      set.archive_path = Archive(id, model, job, result);
-      set.state = messages::JobState::kDone;
-      set.stats = result.stats;
-      set.mesh_hash = job.tree->mesh_hash;
-      set.grasps = std::move(result.grasps);
-      set.message = std::to_string(set.stats.distinct) + " distinct grasps, " +
-                    std::to_string(set.stats.distinct_stable) + " stable";
+      const std::string archive_path = Archive(id, model, job, result);
+      set = messages::DoneGraspSet(id, std::move(result), job.tree->mesh_hash, archive_path);
     } catch (const std::exception& e) {
       Fail(id, std::string("ranking failed: ") + e.what());
       return;
     }
-    set.stamp_us = service::NowMicros();
-    grasps_.Write(messages::GraspSetOut(set).sample());
-    s.state = messages::JobState::kDone;
-    s.best_quality = set.stats.best_epsilon;
-    s.candidates_generated = set.stats.generated;
-    s.candidates_simulated = set.stats.simulated;
-    s.grasps_stable = set.stats.stable;
-    s.level_count = job.rounds->planned_rounds;
-    for (const planner::LevelStats& l : job.rounds->rounds) {
-      s.levels.push_back({l.level, l.generated, l.simulated, l.stable, l.best_epsilon});
-    }
-    s.message = set.message + (set.archive_path.empty() ? "" : "; archive " + set.archive_path);
-    s.stamp_us = service::NowMicros();
-    Write(s);
-    service::Log(kName, id, "done: " + s.message);
+    Publish(set, job.rounds->planned_rounds, "done: ");
     collector_.RemoveJob(id);
     jobs_.erase(id);
     finished_.insert(id);
+  }
+
+  // The job's GraspSet and JobStatus DONE, stamped now; logs `what` and the status.
+  void Publish(messages::GraspSet& set, int planned_rounds, const std::string& what) {
+    set.stamp_us = service::NowMicros();
+    grasps_.Write(messages::GraspSetOut(set).sample());
+    messages::JobStatus s = messages::DoneStatus(set, planned_rounds);
+    s.stamp_us = service::NowMicros();
+    Write(s);
+    service::Log(kName, set.job_id, what + s.message);
+  }
+
+  // The archive's job as Finish published it (but the stamps); false when it cannot be.
+  bool Republish(const std::filesystem::path& dir) {
+    const std::string id = dir.filename().string();
+    try {
+      archive::GraspPlan plan;
+      archive::ReadBinary(dir / "grasps.pb", &plan);
+      if (plan.job_id() != id) throw std::invalid_argument("the archive of job '" + plan.job_id() + "'");
+      messages::GraspSet set = messages::DoneGraspSet(plan, std::filesystem::absolute(dir).string());
+      messages::DecodeGraspSet(messages::GraspSetOut(set).sample());  // what every reader checks
+      Publish(set, archive::PlannedRounds(plan), "republished: ");
+      finished_.insert(id);
+      return true;
+    } catch (const std::exception& e) {
+      service::Log(kName, id, "not republished: " + dir.string() + ": " + e.what());
+      return false;
+    }
   }
 
   // The same archive as `dtgrasp plan -o`; returns its directory, or "" when it cannot be
@@ -278,8 +322,9 @@ class Ranker {
       service::Log(kName, id, "archive not written: " + *problem);
       return "";
     }
-    const archive::GraspPlan plan =
+    archive::GraspPlan plan =
         archive::ToProto(model, job.tree->tree, job.job.config, result, job.tree->mesh_hash, job.job.source);
+    plan.set_job_id(id);  // what a restarted ranker checks against the directory's name
     std::ofstream json(dir / "grasps.json");
     json << archive::ToJson(plan);
     archive::WriteBinary(dir / "grasps.pb", plan);
@@ -319,6 +364,11 @@ int main(int argc, char** argv) {
   CLI::App app{"dtgrasp-ranker: ranks each job's results and publishes its grasps", "dtgrasp-ranker"};
   app.add_option("--results", options.results, "Directory of the archives (DIR/<job>/grasps.json, grasps.pb)")
       ->default_val(options.results);
+  app.add_option("--republish", options.republish,
+                 "Finished jobs whose GraspSet and JobStatus DONE are published again at start, the newest "
+                 "archives of --results (0: none)")
+      ->default_val(options.republish)
+      ->check(CLI::Range(0, 1000));
   app.add_option("--domain", options.domain, "DDS domain id (default: the configuration's)")->check(CLI::Range(0, 230));
   CLI11_PARSE(app, argc, argv);
   return service::Run(kName, [&] {
@@ -326,6 +376,7 @@ int main(int argc, char** argv) {
     Ranker ranker(options, loop.participant());
     ranker.AttachTo(loop.waitset());
     loop.Started(", archives in " + options.results);
+    ranker.Republish();
     while (loop.Wait(kStatusPeriod)) {
       ranker.Drain();
       ranker.Tick();

@@ -3,7 +3,7 @@
 dtgrasp_add_test(NAME pipeline_processes_test SOURCES pipeline_processes_test.cpp
   LIBS dtgrasp::messages dtgrasp::service dtgrasp::planner dtgrasp::objects DDS)
 add_dependencies(pipeline_processes_test dtgrasp-decomposer dtgrasp-candidates dtgrasp-sim-worker dtgrasp-ranker)
-# Six scenarios of real processes, about 2.5 minutes in all; the timeout only turns a
+# Ten scenarios of real processes, about 4 minutes in all; the timeout only turns a
 # hang into a failure.
 set_tests_properties(pipeline_processes_test PROPERTIES TIMEOUT 1500)
 add_dependencies(pipeline_processes_test submit_job dtgrasp)

@@ -7,13 +7,19 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "archive.pb.h"
+#include "archive/archive.h"
+#include "fixture/grasp_set.h"
 #include "pipeline.h"
 
 namespace dtgrasp::testing {
@@ -141,6 +147,98 @@ TEST_F(PipelineProcessesTest, RankerKilledMidJobAsksAReplayAndTheResultIsUnchang
   EXPECT_NE(system_->Service("candidates").LogText().find("replaying from round 1"), std::string::npos);
 }
 
+// Waits until `process`'s log contains `text`; false on timeout.
+bool WaitForLog(const Process& process, const std::string& text, std::chrono::seconds timeout = 120s) {
+  const auto until = Clock::now() + timeout;
+  while (process.LogText().find(text) == std::string::npos) {
+    if (Clock::now() >= until) return false;
+    std::this_thread::sleep_for(100ms);
+  }
+  return true;
+}
+
+std::size_t Count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  return n;
+}
+
+// Waits for the job's JobStatus DONE; nullopt on timeout.
+std::optional<messages::JobStatus> WaitForDone(Client& client, const std::string& id,
+                                               std::chrono::seconds timeout = 120s) {
+  const auto until = Clock::now() + timeout;
+  while (Clock::now() < until) {
+    if (const auto s = client.Status(id); s && s->state == messages::JobState::kDone) return s;
+    std::this_thread::sleep_for(50ms);
+  }
+  return std::nullopt;
+}
+
+// A greedy job on the box, submitted now, ends with planner::Plan's grasps.
+void ExpectABoxJobPlans(Client& client, const std::string& id) {
+  const planner::PlannerConfig config = Config(planner::Mode::kGreedy);
+  client.Submit(MakeJob(id, "box", config));
+  std::string failure;
+  const auto set = client.Wait(id, &failure);
+  ASSERT_TRUE(set) << failure;
+  ExpectEqualsPlan(*set, "box", config);
+}
+
+TEST_F(PipelineProcessesTest, ARestartedRankerRepublishesWhatItFinishedAndDoesNotPlanItAgain) {
+  system_->AddWorker("w1");
+  const planner::PlannerConfig config = Config(planner::Mode::kGreedy);
+  const std::string id = "box-finished";
+  client_->Submit(MakeJob(id, "box", config));
+  std::string failure;
+  const auto original = client_->Wait(id, &failure);
+  ASSERT_TRUE(original) << failure;
+  const auto original_status = WaitForDone(*client_, id);
+  ASSERT_TRUE(original_status);
+  Process& ranker = system_->Service("ranker");
+  ranker.Restart();  // kill -9: the GraspSet it published is gone with its writer
+  Client late(domain_);  // a fresh participant that joins after the restart
+  const auto set = late.Wait(id, &failure);
+  ASSERT_TRUE(set) << failure;
+  testing::ExpectBitwiseEqual(*set, *original);
+  ExpectEqualsPlan(*set, "box", config);
+  EXPECT_GT(set->stamp_us, original->stamp_us);
+  const auto status = WaitForDone(late, id);
+  ASSERT_TRUE(status) << "no JobStatus DONE republished";
+  testing::ExpectEqualDone(*status, *original_status);
+  // The request, still published by the submitter, reaches the restarted ranker, which
+  // takes the job as finished: it is not planned again (no replay, one "done").
+  ASSERT_TRUE(WaitForLog(ranker, "job=" + id + " request ignored: the job is finished")) << ranker.LogText();
+  const std::string log = ranker.LogText();
+  EXPECT_EQ(Count(log, "job=" + id + " done: "), 1u) << log;
+  EXPECT_EQ(Count(log, "job=" + id + " republished: "), 1u) << log;
+  EXPECT_EQ(log.find("asked a replay"), std::string::npos) << log;
+  EXPECT_EQ(system_->Service("candidates").LogText().find("replaying"), std::string::npos);
+}
+
+TEST_F(PipelineProcessesTest, ARestartedRankerSkipsDamagedAndForeignArchivesAndGoesOn) {
+  const std::filesystem::path results = dir_ / "results";
+  std::filesystem::create_directories(results / "no-archive");
+  std::filesystem::create_directories(results / "garbage");
+  std::ofstream(results / "garbage" / "grasps.pb") << "not a GraspPlan";
+  std::filesystem::create_directories(results / "foreign");
+  archive::GraspPlan other;
+  other.set_job_id("someone-else");
+  archive::WriteBinary(results / "foreign" / "grasps.pb", other);
+  Process& ranker = system_->Service("ranker");
+  ranker.Restart();
+  for (const char* job : {"no-archive", "garbage", "foreign"}) {
+    EXPECT_TRUE(WaitForLog(ranker, std::string("job=") + job + " not republished: ")) << ranker.LogText();
+  }
+  const std::string log = ranker.LogText();
+  EXPECT_NE(log.find("job=foreign not republished: " + (results / "foreign").string() +
+                     ": the archive of job 'someone-else'"),
+            std::string::npos)
+      << log;
+  system_->AddWorker("w1");
+  ExpectABoxJobPlans(*client_, "after-damage");
+  EXPECT_TRUE(ranker.running());
+}
+
 // A request built as any DDS application could, with one thing wrong.
 struct BadRequest {
   std::string name;
@@ -171,12 +269,7 @@ TEST_F(PipelineProcessesTest, BadRequestsFailNamingTheFieldAndTheNextJobSucceeds
     EXPECT_FALSE(client_->Wait("bad-" + b.name, &failure, 60s));
     EXPECT_NE(failure.find(b.expected), std::string::npos) << failure;
   }
-  const planner::PlannerConfig config = Config(planner::Mode::kGreedy);
-  client_->Submit(MakeJob("good", "box", config));
-  std::string failure;
-  const auto set = client_->Wait("good", &failure);
-  ASSERT_TRUE(set) << failure;
-  ExpectEqualsPlan(*set, "box", config);
+  ExpectABoxJobPlans(*client_, "good");
   for (const char* service : {"decomposer", "candidates", "ranker"}) {
     EXPECT_TRUE(system_->Service(service).running()) << service << " died";
   }
