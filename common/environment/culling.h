@@ -1,0 +1,73 @@
+#pragma once
+// Culling before simulation: a candidate whose hand, at its start pose or swept along its
+// approach, meets occupied space is rejected without simulating it. Cheap by design: the
+// hand's collision shapes as oriented boxes, tested exactly (separating axes) against the
+// occupied leaves of the octree in their bounding box.
+//
+// Shapes: a box is itself; a cylinder its bounding box (2r × 2r × length); a sphere its
+// bounding cube. Each is grown by the clearance on every side. Voxels are the octree's
+// occupied leaves (cubes; a pruned leaf is one larger cube). A hand shape that only
+// touches a voxel (zero overlap) is not blocked.
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <octomap/OcTree.h>
+
+#include "hand/hand_model.h"
+
+namespace dtgrasp::environment {
+
+enum class Blocked {
+  kNone,      ///< clear: simulate it
+  kStart,     ///< start_blocked: the hand at its start pose meets occupied space
+  kApproach,  ///< approach_blocked: it meets occupied space on the way to the object
+};
+
+const char* ToString(Blocked b);  ///< "clear", "start_blocked", "approach_blocked"
+
+/// An oriented box in W: centre, axes (columns of R_WB), half extents.
+struct OrientedBox {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();
+};
+
+/// Whether `box` moved by t·sweep for some t in [0, 1] overlaps the axis-aligned cube of
+/// side 2·half_side centred at `cube` (separating axes of the swept box — a convex
+/// polyhedron — and the cube; exact). sweep = 0 tests the box where it is.
+bool SweptBoxMeetsCube(const OrientedBox& box, const Eigen::Vector3d& sweep, const Eigen::Vector3d& cube,
+                       double half_side);
+
+class Culler {
+ public:
+  /// `occupied` in W (shared: one octree serves every thread); X_WO the object's pose;
+  /// `clearance` (m, [0, 0.05]) grows every hand shape. Throws std::invalid_argument for
+  /// a null octree, a non-finite pose or a clearance out of range.
+  Culler(std::shared_ptr<const octomap::OcTree> occupied, const Eigen::Isometry3d& X_WO, const hand::HandModel& hand,
+         double clearance = 0.0);
+
+  /// The hand at start pose X_OH (in O) with `joint_values` (its preshape: size
+  /// hand.joints()), then moved `travel` m (>= 0) along the unit direction approach_O.
+  /// Thread-safe (const, read only).
+  Blocked Check(const Eigen::Isometry3d& X_OH, const std::vector<double>& joint_values,
+                const Eigen::Vector3d& approach_O, double travel) const;
+
+  /// The hand's grown shapes as boxes in W at X_OH (for tests and the scene export).
+  std::vector<OrientedBox> Boxes(const Eigen::Isometry3d& X_OH, const std::vector<double>& joint_values) const;
+
+  const octomap::OcTree& occupied() const { return *occupied_; }
+  const Eigen::Isometry3d& X_WO() const { return X_WO_; }
+
+ private:
+  bool Meets(const OrientedBox& box, const Eigen::Vector3d& sweep) const;
+
+  std::shared_ptr<const octomap::OcTree> occupied_;
+  Eigen::Isometry3d X_WO_;
+  const hand::HandModel& hand_;
+  double clearance_;
+};
+
+}  // namespace dtgrasp::environment
