@@ -1,0 +1,113 @@
+// culling_bench: what culling costs next to what it saves. For procedural objects standing
+// on a table (the table's top at the object's lowest point) and in an open bin (walls
+// higher than half the object), the planner's candidates on every node of the object's
+// decomposition tree are culled (Culler::Check), and a sample of them simulated
+// (planner::EvaluateCandidate, no obstacles): the time per candidate of each, their
+// ratio, and the fraction culled by reason.
+//
+// Usage: culling_bench [--quick]   (--quick: the mug only, 100 simulations)
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "environment/culling.h"
+#include "environment/scene.h"
+#include "environment/voxelise.h"
+#include "hand/hand_model.h"
+#include "objects/procedural.h"
+#include "planner/planner.h"
+#include "superquadric/decomposition.h"
+
+namespace {
+
+using namespace dtgrasp;
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
+
+struct Row {
+  std::size_t candidates = 0, start = 0, approach = 0;
+  double cull_us = 0.0;
+};
+
+Row Cull(const environment::Culler& culler, const hand::HandModel& hand, const std::vector<planner::Candidate>& cs) {
+  Row row;
+  row.candidates = cs.size();
+  const auto t0 = Clock::now();
+  for (const planner::Candidate& c : cs) {
+    const std::vector<double> joints = hand.MakeState(c.spread).joint_values;
+    const double travel = (c.X_OH.translation() - c.p_OA).norm();
+    switch (culler.Check(c.X_OH, joints, c.approach_O, travel)) {
+      case environment::Blocked::kStart:
+        ++row.start;
+        break;
+      case environment::Blocked::kApproach:
+        ++row.approach;
+        break;
+      case environment::Blocked::kNone:
+        break;
+    }
+  }
+  row.cull_us = 1e6 * Seconds(t0) / static_cast<double>(cs.size());
+  return row;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  const std::vector<std::string> names = quick ? std::vector<std::string>{"mug"}
+                                               : std::vector<std::string>{"mug", "bottle", "box", "l_bracket", "glass"};
+  const std::size_t sims = quick ? 100 : 300;
+  const auto hand = std::make_shared<const hand::HandModel>(hand::HandModel::Load(hand::HandConfigPath("barrett")));
+  const planner::PlannerConfig config;
+  std::printf("culling vs simulation per candidate (Barrett, spacing %.4f m, voxels 5 mm, clearance 0)\n",
+              config.candidates.spacing);
+  std::printf("%-10s %-6s %10s %9s %9s %10s %10s %8s\n", "object", "scene", "candidates", "start_bl", "appr_bl",
+              "cull_us", "sim_us", "sim/cull");
+  for (const std::string& name : names) {
+    const geometry::TriangleMesh mesh = objects::MakeObject(name);
+    const superquadric::DecompositionTree tree = superquadric::DecomposeMesh(mesh, config.decomposition);
+    std::vector<int> nodes(tree.nodes.size());
+    std::iota(nodes.begin(), nodes.end(), 0);
+    const std::vector<planner::Candidate> candidates =
+        planner::NodeCandidates(tree, nodes, hand->settings(), config.candidates);
+    // Simulation cost on a sample spread over the candidates.
+    const sim::SimModel model(hand, mesh);
+    sim::SimData data(model);
+    const std::size_t stride = std::max<std::size_t>(1, candidates.size() / sims);
+    std::size_t simulated = 0;
+    const auto t0 = Clock::now();
+    for (std::size_t i = 0; i < candidates.size(); i += stride, ++simulated) {
+      planner::EvaluateCandidate(model, data, candidates[i], config);
+    }
+    const double sim_us = 1e6 * Seconds(t0) / static_cast<double>(simulated);
+    // The scenes: the object on a table; in a bin whose walls rise above half its height.
+    const Eigen::AlignedBox3d box = mesh.Bounds();
+    environment::Scene table;
+    table.table = environment::TableUnder(mesh, 0.3);
+    environment::Scene bin;
+    environment::Bin b;
+    b.centre = box.center().head<2>();
+    b.size_x = box.sizes().x() + 0.06;
+    b.size_y = box.sizes().y() + 0.06;
+    b.floor_z = box.min().z();
+    b.wall_height = 0.6 * box.sizes().z();
+    bin.bin = b;
+    for (const auto& [label, scene] : {std::pair<const char*, const environment::Scene*>{"table", &table},
+                                       std::pair<const char*, const environment::Scene*>{"bin", &bin}}) {
+      const std::shared_ptr<const octomap::OcTree> occupied = environment::MakeScene(*scene, 0.005);
+      const environment::Culler culler(occupied, Eigen::Isometry3d::Identity(), *hand);
+      const Row row = Cull(culler, *hand, candidates);
+      std::printf("%-10s %-6s %10zu %8.1f%% %8.1f%% %10.1f %10.1f %8.1f\n", name.c_str(), label, row.candidates,
+                  100.0 * row.start / row.candidates, 100.0 * row.approach / row.candidates, row.cull_us, sim_us,
+                  sim_us / row.cull_us);
+    }
+  }
+  return 0;
+}
