@@ -6,6 +6,7 @@ add_library(dtgrasp_environment
   voxelise.cpp
   scene.cpp
   culling.cpp
+  point_cloud.cpp
 )
 add_library(dtgrasp::environment ALIAS dtgrasp_environment)
 target_include_directories(dtgrasp_environment PUBLIC ${PROJECT_SOURCE_DIR}/common ${OCTOMAP_INCLUDE_DIRS})

@@ -1,10 +1,12 @@
 // dtgrasp make-scene -o SCENE.bt [--resolution 0.005] [--table SX,SY,TOP_Z[,T[,CX,CY]]]
 //                    [--bin SX,SY,H[,T[,FLOOR_Z[,CX,CY]]]] [--add MESH@x,y,z[,qw,qx,qy,qz]]...
+//                    [--scan CLOUD.ply|.xyz [--sensor x,y,z]] [--crop MESH[@x,y,z[,qw,qx,qy,qz]]]
 //                    [--units mm]
 
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -12,6 +14,7 @@
 
 #include "commands.h"
 #include "environment/octree_io.h"
+#include "environment/point_cloud.h"
 #include "environment/scene.h"
 #include "environment/voxelise.h"
 #include "geometry/mesh_io.h"
@@ -51,6 +54,7 @@ void RegisterMakeScene(CLI::App& app) {
     double resolution = 0.005;
     std::string table, bin, units = "m";
     std::vector<std::string> add;
+    std::string scan, sensor, crop;
   };
   auto opts = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -65,7 +69,15 @@ void RegisterMakeScene(CLI::App& app) {
                   "floor's top at z = FLOOR_Z (0), WALL thick (0.01), centred at (CX, CY) (0, 0)");
   cmd->add_option("--add", opts->add,
                   "A mesh placed in the scene, MESH@x,y,z[,qw,qx,qy,qz] (m; its frame at that pose); repeatable");
-  cmd->add_option("--units", opts->units, "Length unit of the added meshes' files")
+  cmd->add_option("--scan", opts->scan,
+                  "A sensor scan (.xyz, .ply: its vertices) in W, inserted as occupied points, or by ray casting with "
+                  "--sensor");
+  cmd->add_option("--sensor", opts->sensor,
+                  "x,y,z (m): where the scan was taken from; the space between it and each point is marked free");
+  cmd->add_option("--crop", opts->crop,
+                  "The target object, MESH[@x,y,z[,qw,qx,qy,qz]] (its pose in W; default identity): its own voxels, "
+                  "and one voxel around them, are cleared so that it does not block itself");
+  cmd->add_option("--units", opts->units, "Length unit of the added, scanned and cropped files")
       ->check(CLI::IsMember({"m", "cm", "mm", "in"}))
       ->default_val(opts->units);
   cmd->footer("Every part is solid (a mesh that is not watertight gives its surface only). The voxels are "
@@ -111,10 +123,37 @@ void RegisterMakeScene(CLI::App& app) {
       m.X_WM = PoseFromList(pose, "--add " + a);
       scene.clutter.push_back(std::move(m));
     }
-    if (!scene.table && !scene.bin && scene.clutter.empty()) {
-      throw std::invalid_argument("make-scene needs at least one part: --table, --bin or --add");
+    if (!scene.table && !scene.bin && scene.clutter.empty() && opts->scan.empty()) {
+      throw std::invalid_argument("make-scene needs at least one part: --table, --bin, --add or --scan");
     }
+    if (!opts->sensor.empty() && opts->scan.empty()) throw std::invalid_argument("--sensor needs --scan");
     const auto tree = environment::MakeScene(scene, opts->resolution);
+    if (!opts->scan.empty()) {
+      const std::vector<Eigen::Vector3d> points =
+          environment::ReadPointCloud(opts->scan, geometry::MetresPer(load.unit));
+      std::optional<Eigen::Vector3d> sensor;
+      if (!opts->sensor.empty()) {
+        const std::vector<double> v = Numbers(opts->sensor, "--sensor");
+        Arity(v, 3, 3, "--sensor", "x,y,z");
+        sensor = Eigen::Vector3d(v[0], v[1], v[2]);
+      }
+      environment::InsertPoints(*tree, points, sensor);
+      std::cout << "inserted " << points.size() << " scan points" << (sensor ? " by ray casting" : "") << "\n";
+    }
+    if (!opts->crop.empty()) {
+      const auto at = opts->crop.rfind('@');
+      const std::string file = opts->crop.substr(0, at);
+      Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+      if (at != std::string::npos) {
+        std::vector<double> pose = Numbers(opts->crop.substr(at + 1), "--crop");
+        if (pose.size() == 3) pose.insert(pose.end(), {1.0, 0.0, 0.0, 0.0});
+        X_WO = PoseFromList(pose, "--crop");
+      }
+      const std::size_t cleared =
+          environment::CropObject(*tree, geometry::LoadMesh(file, load).mesh, X_WO, opts->resolution);
+      std::cout << "cropped " << file << ": " << cleared << " voxels cleared\n";
+    }
+    tree->prune();
     environment::SaveOctree(*tree, opts->output);
     double lo[3], hi[3];
     tree->getMetricMin(lo[0], lo[1], lo[2]);

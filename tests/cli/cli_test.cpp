@@ -33,7 +33,7 @@ std::size_t Lines(const std::string& s) { return static_cast<std::size_t>(std::c
 TEST(CliTest, HelpOnEverySubcommand) {
   const auto top = RunCommand(kCli + " --help");
   EXPECT_EQ(top.exit_code, 0);
-  for (const char* sub : {"inspect", "make-object", "decompose", "evaluate", "quality", "plan", "submit", "status",
+  for (const char* sub : {"inspect", "make-object", "make-scene", "decompose", "evaluate", "quality", "plan", "submit", "status",
                           "result", "cancel", "workers", "monitor", "up"}) {
     EXPECT_NE(top.out.find(sub), std::string::npos) << sub;
     const auto r = RunCommand(kCli + " " + sub + " --help");
@@ -59,6 +59,38 @@ TEST(CliTest, MakeObjectWritesEveryObjectAndInspectReadsIt) {
     EXPECT_NE(inspected.out.find("watertight    yes"), std::string::npos) << name << "\n" << inspected.out;
     EXPECT_EQ(inspected.out.find("warning"), std::string::npos) << name << "\n" << inspected.out;
   }
+}
+
+TEST(CliTest, MakeSceneWritesAnOctreeThatOctoMapReadsAndRefusesBadParts) {
+  TempDir dir;
+  const fs::path mug = dir / "mug.stl", scan = dir / "scan.xyz", bt = dir / "scene.bt";
+  ASSERT_EQ(RunCommand(kCli + " make-object mug -o " + Quote(mug.string())).exit_code, 0);
+  {
+    std::ofstream out(scan);
+    for (int i = 0; i < 50; ++i) out << 0.2 + 0.002 * i << " 0.2 0.01\n";
+  }
+  const auto made = RunCommand(kCli + " make-scene -o " + Quote(bt.string()) +
+                               " --table 0.6,0.6,0 --bin 0.2,0.2,0.1,0.01,0,-0.3,0 --add " + Quote(mug.string()) +
+                               "@0.1,0,0 --scan " + Quote(scan.string()) + " --sensor 0.2,0.2,0.5 --crop " +
+                               Quote(mug.string()) + "@0.1,0,0");
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  EXPECT_TRUE(made.err.empty()) << made.err;  // nothing from liboctomap on stderr
+  EXPECT_NE(made.out.find("inserted 50 scan points by ray casting"), std::string::npos) << made.out;
+  EXPECT_NE(made.out.find("cropped"), std::string::npos) << made.out;
+  std::ifstream in(bt, std::ios::binary);
+  std::string first;
+  std::getline(in, first);
+  EXPECT_EQ(first, "# Octomap OcTree binary file");
+  for (const std::string& bad : {std::string(" --table 1,1"), std::string(" --table 0,1,0"), std::string(" --bin 1,1,x"),
+                                 std::string(" --add nowhere.stl@0,0,0"), std::string(" --sensor 0,0,1 --table 1,1,0"),
+                                 std::string(" --table 1,1,0 --resolution 0"), std::string("")}) {
+    const auto r = RunCommand(kCli + " make-scene -o " + Quote((dir / "bad.bt").string()) + bad);
+    EXPECT_EQ(r.exit_code, 1) << bad << ": " << r.err;
+    EXPECT_EQ(Lines(r.err), 1u) << bad << ": " << r.err;
+  }
+  const auto txt = RunCommand(kCli + " make-scene -o " + Quote((dir / "scene.txt").string()) + " --table 1,1,0");
+  EXPECT_EQ(txt.exit_code, 1);
+  EXPECT_NE(txt.err.find(".bt (binary) or .ot (full)"), std::string::npos) << txt.err;
 }
 
 TEST(CliTest, InspectJsonIsTheArchiveSchema) {
