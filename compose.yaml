@@ -14,7 +14,7 @@
 #   DTGRASP_SIM_WORKERS=4 podman-compose up -d decomposer candidates ranker sim-worker
 #
 # Run for real with podman by scripts/test-compose (tests/compose/README.md); checked
-# statically by tests/deploy/compose_test.
+# statically by tests/deploy/compose_test.cpp.
 name: dtgrasp
 
 # The Cyclone configuration, read-only, where CYCLONEDDS_URI points.
