@@ -35,23 +35,14 @@ struct Row {
   double cull_us = 0.0;
 };
 
-Row Cull(const environment::Culler& culler, const hand::HandModel& hand, const std::vector<planner::Candidate>& cs) {
+Row Cull(const environment::Culler& culler, const std::vector<planner::Candidate>& cs) {
   Row row;
   row.candidates = cs.size();
   const auto t0 = Clock::now();
   for (const planner::Candidate& c : cs) {
-    const std::vector<double> joints = hand.MakeState(c.spread).joint_values;
-    const double travel = (c.X_OH.translation() - c.p_OA).norm();
-    switch (culler.Check(c.X_OH, joints, c.approach_O, travel)) {
-      case environment::Blocked::kStart:
-        ++row.start;
-        break;
-      case environment::Blocked::kApproach:
-        ++row.approach;
-        break;
-      case environment::Blocked::kNone:
-        break;
-    }
+    const environment::Blocked b = planner::CullCandidate(culler, c);
+    row.start += b == environment::Blocked::kStart ? 1 : 0;
+    row.approach += b == environment::Blocked::kApproach ? 1 : 0;
   }
   row.cull_us = 1e6 * Seconds(t0) / static_cast<double>(cs.size());
   return row;
@@ -103,7 +94,7 @@ int main(int argc, char** argv) {
                                        std::pair<const char*, const environment::Scene*>{"bin", &bin}}) {
       const std::shared_ptr<const octomap::OcTree> occupied = environment::MakeScene(*scene, 0.005);
       const environment::Culler culler(occupied, Eigen::Isometry3d::Identity(), *hand);
-      const Row row = Cull(culler, *hand, candidates);
+      const Row row = Cull(culler, candidates);
       std::printf("%-10s %-6s %10zu %8.1f%% %8.1f%% %10.1f %10.1f %8.1f\n", name.c_str(), label, row.candidates,
                   100.0 * row.start / row.candidates, 100.0 * row.approach / row.candidates, row.cull_us, sim_us,
                   sim_us / row.cull_us);

@@ -121,4 +121,9 @@ Blocked Culler::Check(const Eigen::Isometry3d& X_OH, const std::vector<double>& 
   return Blocked::kNone;
 }
 
+Blocked Culler::CheckPreshape(const Eigen::Isometry3d& X_OH, double spread, const Eigen::Vector3d& approach_O,
+                              double travel) const {
+  return Check(X_OH, hand_.MakeState(spread).joint_values, approach_O, travel);
+}
+
 }  // namespace dtgrasp::environment

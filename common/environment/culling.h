@@ -55,6 +55,11 @@ class Culler {
   Blocked Check(const Eigen::Isometry3d& X_OH, const std::vector<double>& joint_values,
                 const Eigen::Vector3d& approach_O, double travel) const;
 
+  /// Check in the hand's preshape: fingers open (their lower bounds), the spread at
+  /// `spread` (rad; throws std::invalid_argument outside the spread range).
+  Blocked CheckPreshape(const Eigen::Isometry3d& X_OH, double spread, const Eigen::Vector3d& approach_O,
+                        double travel) const;
+
   /// The hand's grown shapes as boxes in W at X_OH (for tests and the scene export).
   std::vector<OrientedBox> Boxes(const Eigen::Isometry3d& X_OH, const std::vector<double>& joint_values) const;
 

@@ -159,6 +159,8 @@ GraspSetOut::GraspSetOut(const GraspSet& g) {
   sample_.stable = static_cast<std::uint32_t>(s.stable);
   sample_.quality_fallbacks = static_cast<std::uint32_t>(s.quality_fallbacks);
   sample_.flat_nodes = static_cast<std::uint32_t>(s.flat_nodes);
+  sample_.start_blocked = static_cast<std::uint32_t>(s.start_blocked);
+  sample_.approach_blocked = static_cast<std::uint32_t>(s.approach_blocked);
   sample_.distinct = static_cast<std::uint32_t>(s.distinct);
   sample_.distinct_stable = static_cast<std::uint32_t>(s.distinct_stable);
   sample_.best_epsilon = s.best_epsilon;
@@ -189,6 +191,8 @@ GraspSet DecodeGraspSet(const dtgrasp_msg_GraspSet& m) {
   s.stable = m.stable;
   s.quality_fallbacks = m.quality_fallbacks;
   s.flat_nodes = m.flat_nodes;
+  s.start_blocked = m.start_blocked;
+  s.approach_blocked = m.approach_blocked;
   s.distinct = m.distinct;
   s.distinct_stable = m.distinct_stable;
   s.best_epsilon = Finite(m.best_epsilon, "GraspSet.best_epsilon");

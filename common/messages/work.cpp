@@ -134,6 +134,8 @@ PlanRoundsOut::PlanRoundsOut(const PlanRounds& r) {
     o.stable = static_cast<std::uint32_t>(l.stable);
     o.quality_fallbacks = static_cast<std::uint32_t>(l.quality_fallbacks);
     o.flat_nodes = static_cast<std::uint32_t>(l.flat_nodes);
+    o.start_blocked = static_cast<std::uint32_t>(l.start_blocked);
+    o.approach_blocked = static_cast<std::uint32_t>(l.approach_blocked);
     o.best_epsilon = l.best_epsilon;
     o.seconds = l.seconds;
   }
@@ -170,6 +172,8 @@ PlanRounds DecodePlanRounds(const dtgrasp_msg_PlanRounds& s) {
     l.stable = o.stable;
     l.quality_fallbacks = o.quality_fallbacks;
     l.flat_nodes = o.flat_nodes;
+    l.start_blocked = o.start_blocked;
+    l.approach_blocked = o.approach_blocked;
     l.best_epsilon = Finite(o.best_epsilon, field + ".best_epsilon");
     l.seconds = Finite(o.seconds, field + ".seconds");
     r.rounds.push_back(std::move(l));

@@ -10,5 +10,5 @@ add_library(dtgrasp_planner
 add_library(dtgrasp::planner ALIAS dtgrasp_planner)
 target_include_directories(dtgrasp_planner PUBLIC ${PROJECT_SOURCE_DIR}/common)
 target_link_libraries(dtgrasp_planner
-  PUBLIC dtgrasp::superquadric dtgrasp::sim dtgrasp::hand Eigen3::Eigen
+  PUBLIC dtgrasp::superquadric dtgrasp::sim dtgrasp::hand dtgrasp::environment Eigen3::Eigen
   PRIVATE dtgrasp::quality Threads::Threads)

@@ -25,6 +25,8 @@ constexpr std::string_view kConfig = "PlannerConfig";  // the struct Validate() 
 
 void AddTo(const LevelStats& s, PlanStats& total) {
   total.generated += s.generated;
+  total.start_blocked += s.start_blocked;
+  total.approach_blocked += s.approach_blocked;
   total.simulated += s.simulated;
   total.start_in_collision += s.start_in_collision;
   total.missed += s.missed;
@@ -38,6 +40,11 @@ void AddTo(const LevelStats& s, PlanStats& total) {
 }
 
 }  // namespace
+
+environment::Blocked CullCandidate(const environment::Culler& culler, const Candidate& candidate) {
+  const double travel = (candidate.X_OH.translation() - candidate.p_OA).norm();
+  return culler.CheckPreshape(candidate.X_OH, candidate.spread, candidate.approach_O, travel);
+}
 
 void Tally(const Evaluation& e, double threshold, LevelStats& s) {
   ++s.simulated;
@@ -218,6 +225,25 @@ void Planning::Prepare(std::size_t r) {
   level.generated = round.candidates.size();
   if (config_.max_candidates > 0 && level.generated > config_.max_candidates) {
     throw CandidateLimitError(CandidateLimitMessage(level, config_));
+  }
+  if (config_.culler) {
+    // Culled candidates leave the round (they keep their ids: the rest stay in id order).
+    std::vector<Candidate> kept;
+    kept.reserve(round.candidates.size());
+    for (Candidate& c : round.candidates) {
+      switch (CullCandidate(*config_.culler, c)) {
+        case environment::Blocked::kStart:
+          ++level.start_blocked;
+          break;
+        case environment::Blocked::kApproach:
+          ++level.approach_blocked;
+          break;
+        case environment::Blocked::kNone:
+          kept.push_back(std::move(c));
+          break;
+      }
+    }
+    round.candidates = std::move(kept);
   }
 }
 

@@ -20,6 +20,7 @@
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -27,6 +28,7 @@
 #include <utility>
 #include <vector>
 
+#include "environment/culling.h"
 #include "planner/candidates.h"
 #include "planner/ranking.h"
 #include "sim/sim.h"
@@ -79,6 +81,13 @@ struct PlannerConfig {
   /// object far larger than the hand (a file in the wrong unit) or a spacing far too
   /// fine. 100 000 is ample: a 0.42 x 0.63 x 0.98 m box has 5 000 at level 1 (25.4 mm).
   std::size_t max_candidates = 100000;
+  /// The environment's obstacles (environment::Culler: the occupied octree in W, the
+  /// object's pose X_WO, clearance), or null for none. A candidate whose hand meets
+  /// occupied space at its start pose, or on its approach to the superquadric (moved
+  /// along approach_O by its standoff), is culled when its round is made: not simulated,
+  /// counted in LevelStats::start_blocked or approach_blocked. The simulation itself
+  /// does not see the obstacles yet.
+  std::shared_ptr<const environment::Culler> culler;
 
   /// Throws std::invalid_argument naming the first field out of range, e.g.
   /// "PlannerConfig.threshold = -1 is out of range [0, inf)"; the nested configs name
@@ -123,7 +132,12 @@ struct LevelStats {
   int level = 1;
   std::vector<int> nodes;     ///< the nodes planned on, ascending
   std::size_t generated = 0;  ///< candidates made on those nodes
-  std::size_t simulated = 0;  ///< of them simulated (fewer only under max_simulations)
+  /// Of them culled before simulation (PlannerConfig::culler): the hand meets occupied
+  /// space at the start pose / on the approach.
+  std::size_t start_blocked = 0;
+  std::size_t approach_blocked = 0;
+  /// Of the rest, those simulated (fewer only under max_simulations)
+  std::size_t simulated = 0;
   std::size_t start_in_collision = 0;
   std::size_t missed = 0;
   std::size_t not_force_closure = 0;  ///< grasped, ε = 0
@@ -144,6 +158,8 @@ struct LevelStats {
 struct PlanStats {
   std::vector<LevelStats> levels;  ///< rounds in planning order
   std::size_t generated = 0;       ///< sums over the rounds
+  std::size_t start_blocked = 0;
+  std::size_t approach_blocked = 0;
   std::size_t simulated = 0;
   std::size_t start_in_collision = 0;
   std::size_t missed = 0;
@@ -204,6 +220,12 @@ sim::EvalRequest MakeRequest(const Candidate& candidate, const PlannerConfig& co
 std::vector<Candidate> NodeCandidates(const superquadric::DecompositionTree& tree,
                                       const std::vector<int>& nodes, const hand::GraspSettings& settings,
                                       const CandidateConfig& config);
+
+/// Whether `candidate`'s hand meets the culler's occupied space: in its preshape (fingers
+/// open, its spread) at its start pose, or moved along approach_O by its standoff (the
+/// distance from the start pose to the approach point A, where the palm meets the
+/// superquadric).
+environment::Blocked CullCandidate(const environment::Culler& culler, const Candidate& candidate);
 
 /// Adds one simulated candidate to a round's counters, as LevelStats defines them
 /// (simulated, then exactly one of start_in_collision, missed, quality_failed,

@@ -66,6 +66,10 @@ void PrintGrasps(const planner::PlanStats& s, const std::vector<planner::Grasp>&
   if (s.quality_fallbacks > 0) {
     out << "note: the fast ε fell back to qhull on " << s.quality_fallbacks << " candidates\n";
   }
+  if (s.start_blocked + s.approach_blocked > 0) {
+    out << "culled " << s.start_blocked + s.approach_blocked << " candidates before simulation (the environment): "
+        << s.start_blocked << " start blocked, " << s.approach_blocked << " approach blocked\n";
+  }
   if (s.flat_nodes > 0) {
     out << "note: " << s.flat_nodes << " planned nodes are flat parts (coplanar points), a thin box standing in "
         << "for their superquadric\n";

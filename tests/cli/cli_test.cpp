@@ -93,6 +93,37 @@ TEST(CliTest, MakeSceneWritesAnOctreeThatOctoMapReadsAndRefusesBadParts) {
   EXPECT_NE(txt.err.find(".bt (binary) or .ot (full)"), std::string::npos) << txt.err;
 }
 
+TEST(CliTest, PlanCullsOnATableAndRefusesABadOctree) {
+  TempDir dir;
+  const fs::path mug = dir / "mug.stl", bt = dir / "scene.bt", out = dir / "out";
+  ASSERT_EQ(RunCommand(kCli + " make-object mug -o " + Quote(mug.string())).exit_code, 0);
+  const std::string plan = kCli + " plan " + Quote(mug.string()) + " --no-cache --mode level=1";
+  const auto table = RunCommand(plan + " --table -o " + Quote(out.string()));
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  EXPECT_NE(table.out.find("candidates before simulation (the environment)"), std::string::npos) << table.out;
+  std::ifstream json(out / "grasps.json");
+  std::stringstream text;
+  text << json.rdbuf();
+  EXPECT_NE(text.str().find("\"start_blocked\""), std::string::npos) << "grasps.json counts the culled candidates";
+  // A scene file with the table far below: nothing culled.
+  ASSERT_EQ(RunCommand(kCli + " make-scene -o " + Quote(bt.string()) + " --table 1,1,-3").exit_code, 0);
+  const auto far = RunCommand(plan + " --env " + Quote(bt.string()) + " --object-pose 0,0,0,1,0,0,0");
+  ASSERT_EQ(far.exit_code, 0) << far.err;
+  EXPECT_EQ(far.out.find("before simulation"), std::string::npos) << far.out;
+  // A corrupt octree: one line naming the file, before any decomposition.
+  {
+    std::ofstream bad(dir / "bad.bt", std::ios::binary);
+    bad << "# Octomap OcTree binary file\nid OcTree\nsize 9\nres 0.01\ndata\n" << std::string(100, '\xff');
+  }
+  const auto corrupt = RunCommand(plan + " --env " + Quote((dir / "bad.bt").string()));
+  EXPECT_EQ(corrupt.exit_code, 1);
+  EXPECT_EQ(Lines(corrupt.err), 1u) << corrupt.err;
+  EXPECT_NE(corrupt.err.find("bad.bt"), std::string::npos) << corrupt.err;
+  const auto pose = RunCommand(plan + " --object-pose 0,0,0,1,0,0,0");
+  EXPECT_EQ(pose.exit_code, 1);
+  EXPECT_NE(pose.err.find("--object-pose needs --env"), std::string::npos) << pose.err;
+}
+
 TEST(CliTest, InspectJsonIsTheArchiveSchema) {
   TempDir dir;
   const fs::path file = dir / "box.obj";

@@ -1,0 +1,188 @@
+// Planning with obstacles (PlannerConfig::culler): an object on a table and in an open
+// bin. The grasps returned are checked independently of the culler — points filling the
+// hand's shapes at the start pose and along the approach, looked up in the octree — and
+// culling is compared with planning without it and discarding the colliding results.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "environment/culling.h"
+#include "environment/scene.h"
+#include "hand/hand_model.h"
+#include "objects/procedural.h"
+#include "planner/planner.h"
+#include "superquadric/decomposition.h"
+
+namespace dtgrasp::planner {
+namespace {
+
+class PlanningWithObstacles : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    hand_ = std::make_shared<const hand::HandModel>(hand::HandModel::Load(hand::HandConfigPath("barrett")));
+    mug_ = std::make_unique<geometry::TriangleMesh>(objects::MakeObject("mug"));
+    model_ = std::make_unique<sim::SimModel>(hand_, *mug_);
+    PlannerConfig c;
+    tree_ = std::make_unique<superquadric::DecompositionTree>(superquadric::DecomposeMesh(*mug_, c.decomposition));
+  }
+  static void TearDownTestSuite() {
+    model_.reset();
+    tree_.reset();
+    mug_.reset();
+    hand_.reset();
+  }
+  static PlannerConfig Config(std::shared_ptr<const environment::Culler> culler = nullptr) {
+    PlannerConfig c;
+    c.mode = Mode::kFull;
+    c.threads = 2;
+    c.compute_volume = false;
+    c.culler = std::move(culler);
+    return c;
+  }
+  static std::shared_ptr<const environment::Culler> CullerFor(const environment::Scene& scene) {
+    return std::make_shared<const environment::Culler>(environment::MakeScene(scene, 0.005),
+                                                       Eigen::Isometry3d::Identity(), *hand_);
+  }
+  static environment::Scene Bin() {
+    // Walls 0.6 of the mug's height, 2 cm from it on each side.
+    const Eigen::AlignedBox3d box = mug_->Bounds();
+    environment::Scene scene;
+    environment::Bin b;
+    b.centre = box.center().head<2>();
+    b.size_x = box.sizes().x() + 0.04;
+    b.size_y = box.sizes().y() + 0.04;
+    b.floor_z = box.min().z();
+    b.wall_height = 0.6 * box.sizes().z();
+    scene.bin = b;
+    return scene;
+  }
+
+  // Whether a point filling one of the hand's shapes, at X_OH or moved along the approach
+  // up to the standoff in 2 mm steps, lies in an occupied voxel.
+  static bool HandMeetsOccupied(const octomap::OcTree& tree, const Candidate& c) {
+    const std::vector<double> joints = hand_->MakeState(c.spread).joint_values;
+    std::vector<Eigen::Isometry3d> X_HL;
+    hand_->ForwardKinematics(joints, X_HL);
+    const double travel = (c.X_OH.translation() - c.p_OA).norm();
+    const int steps = static_cast<int>(std::ceil(travel / 0.002));
+    for (int step = 0; step <= steps; ++step) {
+      Eigen::Isometry3d X_OH = c.X_OH;
+      X_OH.translation() += c.approach_O * (travel * step / std::max(1, steps));
+      for (std::size_t l = 0; l < hand_->links().size(); ++l) {
+        for (const hand::Shape& shape : hand_->links()[l].shapes) {
+          const Eigen::Isometry3d X_OG = X_OH * X_HL[l] * shape.X_LG;
+          constexpr int n = 6;
+          for (int i = 0; i <= n; ++i)
+            for (int j = 0; j <= n; ++j)
+              for (int k = 0; k <= n; ++k) {
+                // Points strictly inside the shape (99% of it): a touch is not a hit.
+                const Eigen::Vector3d u = 0.99 * Eigen::Vector3d(2.0 * i / n - 1, 2.0 * j / n - 1, 2.0 * k / n - 1);
+                Eigen::Vector3d p_G;
+                if (shape.type == hand::ShapeType::kBox) {
+                  p_G = u.cwiseProduct(0.5 * shape.size);
+                } else if (shape.type == hand::ShapeType::kCylinder) {
+                  if (u.head<2>().norm() > 0.99) continue;
+                  p_G = Eigen::Vector3d(u.x() * shape.radius, u.y() * shape.radius, u.z() * 0.5 * shape.length);
+                } else {
+                  if (u.norm() > 0.99) continue;
+                  p_G = u * shape.radius;
+                }
+                const Eigen::Vector3d p = X_OG * p_G;
+                const octomap::OcTreeNode* node = tree.search(p.x(), p.y(), p.z());
+                if (node != nullptr && tree.isNodeOccupied(node)) return true;
+              }
+        }
+      }
+    }
+    return false;
+  }
+
+  static std::shared_ptr<const hand::HandModel> hand_;
+  static std::unique_ptr<geometry::TriangleMesh> mug_;
+  static std::unique_ptr<sim::SimModel> model_;
+  static std::unique_ptr<superquadric::DecompositionTree> tree_;
+};
+
+std::shared_ptr<const hand::HandModel> PlanningWithObstacles::hand_;
+std::unique_ptr<geometry::TriangleMesh> PlanningWithObstacles::mug_;
+std::unique_ptr<sim::SimModel> PlanningWithObstacles::model_;
+std::unique_ptr<superquadric::DecompositionTree> PlanningWithObstacles::tree_;
+
+TEST_F(PlanningWithObstacles, OnATableNoGraspComesFromBelowOrMeetsTheTable) {
+  environment::Scene scene;
+  scene.table = environment::TableUnder(*mug_);
+  const auto culler = CullerFor(scene);
+  const PlanResult r = Plan(*model_, *tree_, Config(culler));
+  const PlanStats& s = r.stats;
+  EXPECT_GT(s.start_blocked, 0u);
+  EXPECT_GT(s.approach_blocked, 0u);
+  EXPECT_EQ(s.generated, s.simulated + s.start_blocked + s.approach_blocked);
+  ASSERT_FALSE(r.grasps.empty());
+  const double top_z = mug_->Bounds().min().z();
+  for (const Grasp& g : r.grasps) {
+    // Not from below: the hand starts above the table, moving no further down than it.
+    EXPECT_GT(g.candidate.X_OH.translation().z(), top_z) << "grasp " << g.rank;
+    EXPECT_FALSE(HandMeetsOccupied(culler->occupied(), g.candidate)) << "grasp " << g.rank;
+  }
+  // Every evaluation was clear of the table.
+  for (const Evaluation& e : r.evaluations) EXPECT_FALSE(HandMeetsOccupied(culler->occupied(), e.candidate));
+  // The independent check is not blind: without culling, many hands meet the table.
+  const PlanResult all = Plan(*model_, *tree_, Config());
+  std::size_t meeting = 0;
+  for (const Evaluation& e : all.evaluations) meeting += HandMeetsOccupied(culler->occupied(), e.candidate) ? 1 : 0;
+  EXPECT_GT(meeting, all.evaluations.size() / 2);
+  EXPECT_LE(meeting, s.start_blocked + s.approach_blocked);  // the culler's boxes hold the shapes
+}
+
+TEST_F(PlanningWithObstacles, InABinOnlyGraspsFromAboveAndTheBestIsPlanningThenDiscarding) {
+  const auto culler = CullerFor(Bin());
+  const PlanResult culled = Plan(*model_, *tree_, Config(culler));
+  EXPECT_GT(culled.stats.start_blocked + culled.stats.approach_blocked, culled.stats.simulated);
+  ASSERT_FALSE(culled.grasps.empty());
+  const double wall_top = mug_->Bounds().min().z() + 0.6 * mug_->Bounds().sizes().z();
+  for (const Grasp& g : culled.grasps) {
+    EXPECT_LT(g.candidate.approach_O.z(), 0.0) << "grasp " << g.rank << " does not approach from above";
+    EXPECT_GT(g.candidate.X_OH.translation().z(), wall_top) << "grasp " << g.rank;
+    EXPECT_FALSE(HandMeetsOccupied(culler->occupied(), g.candidate)) << "grasp " << g.rank;
+  }
+  // Without culling, then discarding what collides: the same evaluations, the same grasps.
+  const PlanResult all = Plan(*model_, *tree_, Config());
+  std::vector<Evaluation> kept;
+  for (const Evaluation& e : all.evaluations) {
+    if (CullCandidate(*culler, e.candidate) == environment::Blocked::kNone) kept.push_back(e);
+  }
+  ASSERT_EQ(kept.size(), culled.evaluations.size());
+  const PlanResult discarded = RankAndCluster(kept, culled.stats, Config());
+  ASSERT_EQ(discarded.grasps.size(), culled.grasps.size());
+  for (std::size_t i = 0; i < culled.grasps.size(); ++i) {
+    EXPECT_EQ(discarded.grasps[i].id, culled.grasps[i].id) << i;
+    EXPECT_EQ(discarded.grasps[i].epsilon, culled.grasps[i].epsilon) << i;
+  }
+  EXPECT_EQ(culled.grasps.front().id, discarded.grasps.front().id);
+}
+
+TEST_F(PlanningWithObstacles, ObstaclesFarAwayChangeNothing) {
+  // A table 2 m below the mug and a box 2 m to its side.
+  environment::Scene scene;
+  environment::Table t;
+  t.top_z = -2.0;
+  scene.table = t;
+  environment::PlacedMesh box{"box", objects::MakeBox(0.2, 0.2, 0.2, 1), Eigen::Isometry3d::Identity()};
+  box.X_WM.translation() = Eigen::Vector3d(2.0, 0.0, 0.0);
+  scene.clutter.push_back(box);
+  const PlanResult with = Plan(*model_, *tree_, Config(CullerFor(scene)));
+  const PlanResult without = Plan(*model_, *tree_, Config());
+  EXPECT_EQ(with.stats.start_blocked + with.stats.approach_blocked, 0u);
+  ASSERT_EQ(with.evaluations.size(), without.evaluations.size());
+  ASSERT_EQ(with.grasps.size(), without.grasps.size());
+  for (std::size_t i = 0; i < with.grasps.size(); ++i) {
+    EXPECT_EQ(with.grasps[i].id, without.grasps[i].id);
+    EXPECT_EQ(with.grasps[i].epsilon, without.grasps[i].epsilon);
+  }
+}
+
+}  // namespace
+}  // namespace dtgrasp::planner
