@@ -111,6 +111,8 @@ void Bench(const std::shared_ptr<const hand::HandModel>& hand, const std::string
       case sim::EvalStatus::kMissed:
         ++t.missed;
         break;
+      case sim::EvalStatus::kFinalBlocked:  // no obstacles here
+        break;
     }
   }
   std::sort(t.eps.begin(), t.eps.end());

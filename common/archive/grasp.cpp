@@ -69,7 +69,7 @@ GraspResult ToProto(const sim::SimModel& model, const sim::EvalRequest& request,
 
 sim::EvalResult FromProto(const GraspResult& g, const std::string& where) {
   sim::EvalResult r;
-  r.status = ParseEnum<sim::EvalStatus>(g.status(), 3, where + ".status");
+  r.status = ParseEnum<sim::EvalStatus>(g.status(), 4, where + ".status");
   r.X_OH = FromProto(g.x_oh(), where + ".X_OH");
   r.approach_distance = Finite(g.approach_distance(), where + ".approach_distance");
   for (int j = 0; j < g.joint_values_size(); ++j) {

@@ -31,6 +31,7 @@ void ToProto(const planner::LevelStats& s, LevelStats* out) {
   out->set_quality_fallbacks(static_cast<std::uint32_t>(s.quality_fallbacks));
   out->set_flat_nodes(static_cast<std::uint32_t>(s.flat_nodes));
   out->set_start_blocked(static_cast<std::uint32_t>(s.start_blocked));
+  out->set_final_blocked(static_cast<std::uint32_t>(s.final_blocked));
   out->set_approach_blocked(static_cast<std::uint32_t>(s.approach_blocked));
 }
 
@@ -49,6 +50,7 @@ void CountsFromProto(const Message& m, const std::string& where, Stats& out) {
   out.quality_fallbacks = m.quality_fallbacks();
   out.flat_nodes = m.flat_nodes();
   out.start_blocked = m.start_blocked();
+  out.final_blocked = m.final_blocked();
   out.approach_blocked = m.approach_blocked();
   out.best_epsilon = Finite(m.best_epsilon(), where + ".best_epsilon");
   out.seconds = Finite(m.seconds(), where + ".seconds");
@@ -173,6 +175,7 @@ GraspPlan ToProto(const sim::SimModel& model, const superquadric::DecompositionT
   ps->set_quality_fallbacks(static_cast<std::uint32_t>(s.quality_fallbacks));
   ps->set_flat_nodes(static_cast<std::uint32_t>(s.flat_nodes));
   ps->set_start_blocked(static_cast<std::uint32_t>(s.start_blocked));
+  ps->set_final_blocked(static_cast<std::uint32_t>(s.final_blocked));
   ps->set_approach_blocked(static_cast<std::uint32_t>(s.approach_blocked));
   return out;
 }

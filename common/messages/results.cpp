@@ -49,7 +49,7 @@ EvalResultOut::EvalResultOut(const sim::EvalResult& r) : joint_values_(r.joint_v
 
 sim::EvalResult Decode(const dtgrasp_msg_EvalResult& s, const std::string& where) {
   sim::EvalResult r;
-  r.status = internal::Enum<sim::EvalStatus>(s.status, 3, where + ".status");
+  r.status = internal::Enum<sim::EvalStatus>(s.status, 4, where + ".status");
   r.X_OH = internal::Decode(s.X_OH, where + ".X_OH");
   r.approach_distance = Finite(s.approach_distance, where + ".approach_distance");
   for (std::uint32_t i = 0; i < s.joint_values._length; ++i) {
@@ -161,6 +161,7 @@ GraspSetOut::GraspSetOut(const GraspSet& g) {
   sample_.flat_nodes = static_cast<std::uint32_t>(s.flat_nodes);
   sample_.start_blocked = static_cast<std::uint32_t>(s.start_blocked);
   sample_.approach_blocked = static_cast<std::uint32_t>(s.approach_blocked);
+  sample_.final_blocked = static_cast<std::uint32_t>(s.final_blocked);
   sample_.distinct = static_cast<std::uint32_t>(s.distinct);
   sample_.distinct_stable = static_cast<std::uint32_t>(s.distinct_stable);
   sample_.best_epsilon = s.best_epsilon;
@@ -193,6 +194,7 @@ GraspSet DecodeGraspSet(const dtgrasp_msg_GraspSet& m) {
   s.flat_nodes = m.flat_nodes;
   s.start_blocked = m.start_blocked;
   s.approach_blocked = m.approach_blocked;
+  s.final_blocked = m.final_blocked;
   s.distinct = m.distinct;
   s.distinct_stable = m.distinct_stable;
   s.best_epsilon = Finite(m.best_epsilon, "GraspSet.best_epsilon");

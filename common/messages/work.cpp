@@ -136,6 +136,7 @@ PlanRoundsOut::PlanRoundsOut(const PlanRounds& r) {
     o.flat_nodes = static_cast<std::uint32_t>(l.flat_nodes);
     o.start_blocked = static_cast<std::uint32_t>(l.start_blocked);
     o.approach_blocked = static_cast<std::uint32_t>(l.approach_blocked);
+    o.final_blocked = static_cast<std::uint32_t>(l.final_blocked);
     o.best_epsilon = l.best_epsilon;
     o.seconds = l.seconds;
   }
@@ -174,6 +175,7 @@ PlanRounds DecodePlanRounds(const dtgrasp_msg_PlanRounds& s) {
     l.flat_nodes = o.flat_nodes;
     l.start_blocked = o.start_blocked;
     l.approach_blocked = o.approach_blocked;
+    l.final_blocked = o.final_blocked;
     l.best_epsilon = Finite(o.best_epsilon, field + ".best_epsilon");
     l.seconds = Finite(o.seconds, field + ".seconds");
     r.rounds.push_back(std::move(l));

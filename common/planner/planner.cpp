@@ -30,6 +30,7 @@ void AddTo(const LevelStats& s, PlanStats& total) {
   total.simulated += s.simulated;
   total.start_in_collision += s.start_in_collision;
   total.missed += s.missed;
+  total.final_blocked += s.final_blocked;
   total.not_force_closure += s.not_force_closure;
   total.quality_failed += s.quality_failed;
   total.force_closure += s.force_closure;
@@ -54,6 +55,9 @@ void Tally(const Evaluation& e, double threshold, LevelStats& s) {
       return;
     case sim::EvalStatus::kMissed:
       ++s.missed;
+      return;
+    case sim::EvalStatus::kFinalBlocked:
+      ++s.final_blocked;
       return;
     case sim::EvalStatus::kGrasped:
       break;
@@ -179,7 +183,12 @@ std::vector<std::size_t> Rank(const std::vector<Evaluation>& evaluations) {
 
 sim::EvalResult EvaluateCandidate(const sim::SimModel& model, sim::SimData& data, const Candidate& candidate,
                                   const PlannerConfig& config) {
-  return sim::Evaluate(model, data, MakeRequest(candidate, config));
+  sim::EvalResult r = sim::Evaluate(model, data, MakeRequest(candidate, config));
+  if (config.culler && r.status == sim::EvalStatus::kGrasped &&
+      config.culler->Check(r.X_OH, r.joint_values, candidate.approach_O, 0.0) != environment::Blocked::kNone) {
+    r.status = sim::EvalStatus::kFinalBlocked;
+  }
+  return r;
 }
 
 Planning::Planning(const superquadric::DecompositionTree& tree, const PlannerConfig& config,

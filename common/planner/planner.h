@@ -85,8 +85,10 @@ struct PlannerConfig {
   /// object's pose X_WO, clearance), or null for none. A candidate whose hand meets
   /// occupied space at its start pose, or on its approach to the superquadric (moved
   /// along approach_O by its standoff), is culled when its round is made: not simulated,
-  /// counted in LevelStats::start_blocked or approach_blocked. The simulation itself
-  /// does not see the obstacles yet.
+  /// counted in LevelStats::start_blocked or approach_blocked. A simulated grasp whose
+  /// hand at its final pose meets occupied space is kFinalBlocked (EvaluateCandidate):
+  /// never ranked. The simulation itself does not see the obstacles yet (a finger may
+  /// close through one).
   std::shared_ptr<const environment::Culler> culler;
 
   /// Throws std::invalid_argument naming the first field out of range, e.g.
@@ -140,6 +142,9 @@ struct LevelStats {
   std::size_t simulated = 0;
   std::size_t start_in_collision = 0;
   std::size_t missed = 0;
+  /// Closed on the object, but the hand at its final pose meets an obstacle (the culler's
+  /// test with no sweep): never ranked.
+  std::size_t final_blocked = 0;
   std::size_t not_force_closure = 0;  ///< grasped, ε = 0
   /// Grasped, but ε could not be computed (qhull precision error even with joggled
   /// input): not counted as not_force_closure, and never ranked.
@@ -163,6 +168,7 @@ struct PlanStats {
   std::size_t simulated = 0;
   std::size_t start_in_collision = 0;
   std::size_t missed = 0;
+  std::size_t final_blocked = 0;
   std::size_t not_force_closure = 0;
   std::size_t quality_failed = 0;
   std::size_t force_closure = 0;
@@ -228,7 +234,7 @@ std::vector<Candidate> NodeCandidates(const superquadric::DecompositionTree& tre
 environment::Blocked CullCandidate(const environment::Culler& culler, const Candidate& candidate);
 
 /// Adds one simulated candidate to a round's counters, as LevelStats defines them
-/// (simulated, then exactly one of start_in_collision, missed, quality_failed,
+/// (simulated, then exactly one of start_in_collision, missed, final_blocked, quality_failed,
 /// not_force_closure, force_closure; stable, quality_fallbacks and best_epsilon on top).
 void Tally(const Evaluation& evaluation, double threshold, LevelStats& stats);
 
@@ -251,7 +257,9 @@ struct Round {
   std::vector<Candidate> candidates;
 };
 
-/// Simulates one candidate: sim::Evaluate with MakeRequest(candidate, config).
+/// Simulates one candidate: sim::Evaluate with MakeRequest(candidate, config); with
+/// config.culler, a grasp whose hand at its final pose (X_OH, joint values) meets occupied
+/// space becomes sim::EvalStatus::kFinalBlocked.
 sim::EvalResult EvaluateCandidate(const sim::SimModel& model, sim::SimData& data, const Candidate& candidate,
                                   const PlannerConfig& config);
 

@@ -19,6 +19,8 @@ std::string_view ToString(EvalStatus status) {
       return "start_in_collision";
     case EvalStatus::kMissed:
       return "missed";
+    case EvalStatus::kFinalBlocked:
+      return "final_blocked";
   }
   return "unknown";
 }

@@ -152,9 +152,12 @@ enum class EvalStatus {
   kGrasped,           ///< approached, touched, fingers closed (see contacts and ε)
   kStartInCollision,  ///< the hand overlaps the object (or a link is inside it) at the start pose
   kMissed,            ///< nothing of the hand touched within max_travel
+  /// Closed on the object, but the hand at its final pose meets an obstacle of the
+  /// environment (set by planner::EvaluateCandidate; Evaluate itself sees no obstacles).
+  kFinalBlocked,
 };
 
-/// "grasped", "start_in_collision", "missed".
+/// "grasped", "start_in_collision", "missed", "final_blocked".
 std::string_view ToString(EvalStatus status);
 
 /// A contact on the object's surface.

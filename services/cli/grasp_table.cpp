@@ -66,6 +66,9 @@ void PrintGrasps(const planner::PlanStats& s, const std::vector<planner::Grasp>&
   if (s.quality_fallbacks > 0) {
     out << "note: the fast ε fell back to qhull on " << s.quality_fallbacks << " candidates\n";
   }
+  if (s.final_blocked > 0) {
+    out << "rejected " << s.final_blocked << " grasps whose hand at its final pose meets an obstacle\n";
+  }
   if (s.start_blocked + s.approach_blocked > 0) {
     out << "culled " << s.start_blocked + s.approach_blocked << " candidates before simulation (the environment): "
         << s.start_blocked << " start blocked, " << s.approach_blocked << " approach blocked\n";

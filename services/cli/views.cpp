@@ -290,7 +290,7 @@ std::string GraspSetJson(const messages::GraspSet& set) {
     << ",\"quality_failed\":" << s.quality_failed << ",\"force_closure\":" << s.force_closure
     << ",\"stable\":" << s.stable << ",\"quality_fallbacks\":" << s.quality_fallbacks
     << ",\"flat_nodes\":" << s.flat_nodes << ",\"start_blocked\":" << s.start_blocked
-    << ",\"approach_blocked\":" << s.approach_blocked << ",\"distinct\":" << s.distinct
+    << ",\"approach_blocked\":" << s.approach_blocked << ",\"final_blocked\":" << s.final_blocked << ",\"distinct\":" << s.distinct
     << ",\"distinct_stable\":" << s.distinct_stable << ",\"best_epsilon\":" << JsonNumber(s.best_epsilon)
     << ",\"greedy_stopped\":" << (s.greedy_stopped ? "true" : "false")
     << ",\"budget_reached\":" << (s.budget_reached ? "true" : "false") << "},\"mesh_hash\":"

@@ -47,55 +47,63 @@ class PlanningWithObstacles : public ::testing::Test {
                                                        Eigen::Isometry3d::Identity(), *hand_);
   }
   static environment::Scene Bin() {
-    // Walls 0.6 of the mug's height, 2 cm from it on each side.
+    // Walls 0.6 of the mug's height, 6 cm from it on each side (closer, every grasp's
+    // fingers close into the walls).
     const Eigen::AlignedBox3d box = mug_->Bounds();
     environment::Scene scene;
     environment::Bin b;
     b.centre = box.center().head<2>();
-    b.size_x = box.sizes().x() + 0.04;
-    b.size_y = box.sizes().y() + 0.04;
+    b.size_x = box.sizes().x() + 0.12;
+    b.size_y = box.sizes().y() + 0.12;
     b.floor_z = box.min().z();
     b.wall_height = 0.6 * box.sizes().z();
     scene.bin = b;
     return scene;
   }
 
-  // Whether a point filling one of the hand's shapes, at X_OH or moved along the approach
-  // up to the standoff in 2 mm steps, lies in an occupied voxel.
-  static bool HandMeetsOccupied(const octomap::OcTree& tree, const Candidate& c) {
-    const std::vector<double> joints = hand_->MakeState(c.spread).joint_values;
+  // Whether a point filling one of the hand's shapes, with these joint values at X_OH,
+  // lies in an occupied voxel.
+  static bool PoseMeetsOccupied(const octomap::OcTree& tree, const Eigen::Isometry3d& X_OH,
+                                const std::vector<double>& joints) {
     std::vector<Eigen::Isometry3d> X_HL;
     hand_->ForwardKinematics(joints, X_HL);
+    for (std::size_t l = 0; l < hand_->links().size(); ++l) {
+      for (const hand::Shape& shape : hand_->links()[l].shapes) {
+        const Eigen::Isometry3d X_OG = X_OH * X_HL[l] * shape.X_LG;
+        constexpr int n = 6;
+        for (int i = 0; i <= n; ++i)
+          for (int j = 0; j <= n; ++j)
+            for (int k = 0; k <= n; ++k) {
+              // Points strictly inside the shape (99% of it): a touch is not a hit.
+              const Eigen::Vector3d u = 0.99 * Eigen::Vector3d(2.0 * i / n - 1, 2.0 * j / n - 1, 2.0 * k / n - 1);
+              Eigen::Vector3d p_G;
+              if (shape.type == hand::ShapeType::kBox) {
+                p_G = u.cwiseProduct(0.5 * shape.size);
+              } else if (shape.type == hand::ShapeType::kCylinder) {
+                if (u.head<2>().norm() > 0.99) continue;
+                p_G = Eigen::Vector3d(u.x() * shape.radius, u.y() * shape.radius, u.z() * 0.5 * shape.length);
+              } else {
+                if (u.norm() > 0.99) continue;
+                p_G = u * shape.radius;
+              }
+              const Eigen::Vector3d p = X_OG * p_G;
+              const octomap::OcTreeNode* node = tree.search(p.x(), p.y(), p.z());
+              if (node != nullptr && tree.isNodeOccupied(node)) return true;
+            }
+      }
+    }
+    return false;
+  }
+  // The candidate's open hand at its start pose or moved along the approach up to the
+  // standoff, in 2 mm steps.
+  static bool HandMeetsOccupied(const octomap::OcTree& tree, const Candidate& c) {
+    const std::vector<double> joints = hand_->MakeState(c.spread).joint_values;
     const double travel = (c.X_OH.translation() - c.p_OA).norm();
     const int steps = static_cast<int>(std::ceil(travel / 0.002));
     for (int step = 0; step <= steps; ++step) {
       Eigen::Isometry3d X_OH = c.X_OH;
       X_OH.translation() += c.approach_O * (travel * step / std::max(1, steps));
-      for (std::size_t l = 0; l < hand_->links().size(); ++l) {
-        for (const hand::Shape& shape : hand_->links()[l].shapes) {
-          const Eigen::Isometry3d X_OG = X_OH * X_HL[l] * shape.X_LG;
-          constexpr int n = 6;
-          for (int i = 0; i <= n; ++i)
-            for (int j = 0; j <= n; ++j)
-              for (int k = 0; k <= n; ++k) {
-                // Points strictly inside the shape (99% of it): a touch is not a hit.
-                const Eigen::Vector3d u = 0.99 * Eigen::Vector3d(2.0 * i / n - 1, 2.0 * j / n - 1, 2.0 * k / n - 1);
-                Eigen::Vector3d p_G;
-                if (shape.type == hand::ShapeType::kBox) {
-                  p_G = u.cwiseProduct(0.5 * shape.size);
-                } else if (shape.type == hand::ShapeType::kCylinder) {
-                  if (u.head<2>().norm() > 0.99) continue;
-                  p_G = Eigen::Vector3d(u.x() * shape.radius, u.y() * shape.radius, u.z() * 0.5 * shape.length);
-                } else {
-                  if (u.norm() > 0.99) continue;
-                  p_G = u * shape.radius;
-                }
-                const Eigen::Vector3d p = X_OG * p_G;
-                const octomap::OcTreeNode* node = tree.search(p.x(), p.y(), p.z());
-                if (node != nullptr && tree.isNodeOccupied(node)) return true;
-              }
-        }
-      }
+      if (PoseMeetsOccupied(tree, X_OH, joints)) return true;
     }
     return false;
   }
@@ -126,7 +134,17 @@ TEST_F(PlanningWithObstacles, OnATableNoGraspComesFromBelowOrMeetsTheTable) {
     // Not from below: the hand starts above the table, moving no further down than it.
     EXPECT_GT(g.candidate.X_OH.translation().z(), top_z) << "grasp " << g.rank;
     EXPECT_FALSE(HandMeetsOccupied(culler->occupied(), g.candidate)) << "grasp " << g.rank;
+    // Nor does the hand at its final pose, fingers closed.
+    EXPECT_FALSE(PoseMeetsOccupied(culler->occupied(), g.result.X_OH, g.result.joint_values)) << "grasp " << g.rank;
   }
+  for (const Evaluation& e : r.evaluations) {
+    if (e.result.status == sim::EvalStatus::kFinalBlocked) {
+      EXPECT_EQ(culler->Check(e.result.X_OH, e.result.joint_values, e.candidate.approach_O, 0.0),
+                environment::Blocked::kStart);
+    }
+  }
+  EXPECT_EQ(s.simulated, s.start_in_collision + s.missed + s.final_blocked + s.not_force_closure +
+                             s.quality_failed + s.force_closure);
   // Every evaluation was clear of the table.
   for (const Evaluation& e : r.evaluations) EXPECT_FALSE(HandMeetsOccupied(culler->occupied(), e.candidate));
   // The independent check is not blind: without culling, many hands meet the table.
@@ -147,21 +165,26 @@ TEST_F(PlanningWithObstacles, InABinOnlyGraspsFromAboveAndTheBestIsPlanningThenD
     EXPECT_LT(g.candidate.approach_O.z(), 0.0) << "grasp " << g.rank << " does not approach from above";
     EXPECT_GT(g.candidate.X_OH.translation().z(), wall_top) << "grasp " << g.rank;
     EXPECT_FALSE(HandMeetsOccupied(culler->occupied(), g.candidate)) << "grasp " << g.rank;
+    EXPECT_FALSE(PoseMeetsOccupied(culler->occupied(), g.result.X_OH, g.result.joint_values)) << "grasp " << g.rank;
   }
-  // Without culling, then discarding what collides: the same evaluations, the same grasps.
+  // Without culling, then discarding what collides — the open hand on its way in, or the
+  // closed hand at the end: the same grasps.
   const PlanResult all = Plan(*model_, *tree_, Config());
   std::vector<Evaluation> kept;
   for (const Evaluation& e : all.evaluations) {
-    if (CullCandidate(*culler, e.candidate) == environment::Blocked::kNone) kept.push_back(e);
+    if (CullCandidate(*culler, e.candidate) != environment::Blocked::kNone) continue;
+    if (culler->Check(e.result.X_OH, e.result.joint_values, e.candidate.approach_O, 0.0) != environment::Blocked::kNone) {
+      continue;
+    }
+    kept.push_back(e);
   }
-  ASSERT_EQ(kept.size(), culled.evaluations.size());
+  EXPECT_EQ(kept.size(), culled.stats.simulated - culled.stats.final_blocked);
   const PlanResult discarded = RankAndCluster(kept, culled.stats, Config());
   ASSERT_EQ(discarded.grasps.size(), culled.grasps.size());
   for (std::size_t i = 0; i < culled.grasps.size(); ++i) {
     EXPECT_EQ(discarded.grasps[i].id, culled.grasps[i].id) << i;
     EXPECT_EQ(discarded.grasps[i].epsilon, culled.grasps[i].epsilon) << i;
   }
-  EXPECT_EQ(culled.grasps.front().id, discarded.grasps.front().id);
 }
 
 TEST_F(PlanningWithObstacles, ObstaclesFarAwayChangeNothing) {
