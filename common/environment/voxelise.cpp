@@ -145,6 +145,30 @@ std::size_t InsertPoints(octomap::OcTree& tree, const std::vector<Eigen::Vector3
   return inserted;
 }
 
+std::size_t InsertOccupied(octomap::OcTree& tree, const octomap::OcTree& other) {
+  std::size_t marked = 0;
+  for (auto it = other.begin_leafs(), end = other.end_leafs(); it != end; ++it) {
+    if (!other.isNodeOccupied(*it)) continue;
+    const double h = 0.5 * it.getSize();
+    const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
+    const long x0 = AxisKey(tree, c.x() - h + 1e-9), x1 = AxisKey(tree, c.x() + h - 1e-9);
+    const long y0 = AxisKey(tree, c.y() - h + 1e-9), y1 = AxisKey(tree, c.y() + h - 1e-9);
+    const long z0 = AxisKey(tree, c.z() - h + 1e-9), z1 = AxisKey(tree, c.z() + h - 1e-9);
+    for (long kx = x0; kx <= x1; ++kx) {
+      for (long ky = y0; ky <= y1; ++ky) {
+        for (long kz = z0; kz <= z1; ++kz) {
+          const Eigen::Vector3d p(AxisCentre(tree, kx), AxisCentre(tree, ky), AxisCentre(tree, kz));
+          if (((p - c).cwiseAbs().array() >= h).any()) continue;  // its centre is outside the leaf
+          Occupy(tree, KeyOf(tree, p));
+          ++marked;
+        }
+      }
+    }
+  }
+  tree.updateInnerOccupancy();
+  return marked;
+}
+
 std::size_t CropObject(octomap::OcTree& tree, const geometry::TriangleMesh& mesh, const Eigen::Isometry3d& X_WO,
                        double margin) {
   const auto [surface, interior] = MeshVoxels(tree, mesh, X_WO);
@@ -170,6 +194,52 @@ std::size_t CropObject(octomap::OcTree& tree, const geometry::TriangleMesh& mesh
   }
   tree.updateInnerOccupancy();
   return cleared;
+}
+
+geometry::TriangleMesh OccupiedMesh(const octomap::OcTree& tree, const Eigen::AlignedBox3d& region_W,
+                                    const Eigen::Isometry3d& X_WO, std::size_t max_leaves, bool* truncated) {
+  geometry::TriangleMesh mesh;
+  if (truncated != nullptr) *truncated = false;
+  if (region_W.isEmpty()) return mesh;
+  const Eigen::Isometry3d X_OW = X_WO.inverse();
+  const double res = tree.getResolution();
+  const auto point = [](const Eigen::Vector3d& p) {
+    return octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+  };
+  const auto occupied = [&](const Eigen::Vector3d& p) {
+    const octomap::OcTreeNode* n = tree.search(p.x(), p.y(), p.z());
+    return n != nullptr && tree.isNodeOccupied(n);
+  };
+  std::size_t leaves = 0;
+  for (auto it = tree.begin_leafs_bbx(point(region_W.min()), point(region_W.max())), end = tree.end_leafs_bbx();
+       it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    if (++leaves > max_leaves) {
+      if (truncated != nullptr) *truncated = true;
+      break;
+    }
+    const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
+    const double h = 0.5 * it.getSize();
+    const bool finest = it.getSize() <= 1.5 * res;
+    for (int axis = 0; axis < 3; ++axis) {
+      for (int side = -1; side <= 1; side += 2) {
+        const Eigen::Vector3d n = side * Eigen::Vector3d::Unit(axis);
+        if (finest && occupied(c + n * res)) continue;  // hidden by an occupied neighbour
+        // The face's corners, counter-clockwise seen from outside (along n).
+        const Eigen::Vector3d u = Eigen::Vector3d::Unit((axis + 1) % 3), v = Eigen::Vector3d::Unit((axis + 2) % 3);
+        const Eigen::Vector3d f = c + n * h;
+        const std::uint32_t base = static_cast<std::uint32_t>(mesh.vertices.size());
+        const double s = side;
+        mesh.vertices.push_back(X_OW * (f - u * h - v * h * s));
+        mesh.vertices.push_back(X_OW * (f + u * h - v * h * s));
+        mesh.vertices.push_back(X_OW * (f + u * h + v * h * s));
+        mesh.vertices.push_back(X_OW * (f - u * h + v * h * s));
+        mesh.triangles.push_back({base, base + 1, base + 2});
+        mesh.triangles.push_back({base, base + 2, base + 3});
+      }
+    }
+  }
+  return mesh;
 }
 
 std::size_t OccupiedVoxels(const octomap::OcTree& tree) {

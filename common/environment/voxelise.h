@@ -34,12 +34,25 @@ VoxelCount InsertMesh(octomap::OcTree& tree, const geometry::TriangleMesh& mesh,
 std::size_t InsertPoints(octomap::OcTree& tree, const std::vector<Eigen::Vector3d>& p_WP,
                          const std::optional<Eigen::Vector3d>& p_WS = std::nullopt, double max_range = -1.0);
 
+/// Marks occupied, in `tree`, the space `other`'s occupied leaves cover: every voxel of
+/// `tree`'s resolution whose centre lies in one (a pruned leaf is expanded). Returns the
+/// voxels marked.
+std::size_t InsertOccupied(octomap::OcTree& tree, const octomap::OcTree& other);
+
 /// Clears the occupied voxels inside the target object, `mesh` (frame O) at X_WO, and up
 /// to `margin` metres around it (the voxels whose centre is within the mesh's voxels
 /// grown by margin), so that a scan that includes the object does not block it. Returns
 /// the voxels cleared. Precondition: mesh.Validate() passes.
 std::size_t CropObject(octomap::OcTree& tree, const geometry::TriangleMesh& mesh, const Eigen::Isometry3d& X_WO,
                        double margin);
+
+/// The occupied leaves of `tree` within `region_W` as cubes, one mesh in frame O (placed
+/// by X_WO), outward-wound: what a scene export shows. A face between two occupied voxels
+/// of the finest size is left out. At most `max_leaves` leaves (the rest are left out;
+/// `truncated` says so). Deterministic (the octree's leaf order).
+geometry::TriangleMesh OccupiedMesh(const octomap::OcTree& tree, const Eigen::AlignedBox3d& region_W,
+                                    const Eigen::Isometry3d& X_WO, std::size_t max_leaves = 50000,
+                                    bool* truncated = nullptr);
 
 /// Occupied leaves of `tree`, counted at the finest resolution (a pruned leaf of size s
 /// counts (s / resolution)^3).

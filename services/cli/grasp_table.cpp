@@ -8,9 +8,11 @@
 
 #include "archive/archive.h"
 #include "archive/plan.h"
+#include "environment/voxelise.h"
 #include "geometry/mesh_io.h"
 #include "hand/hand_mesh.h"
 #include "palette.h"
+#include "shared_options.h"
 #include "superquadric/superquadric.h"
 
 namespace dtgrasp::cli {
@@ -104,11 +106,29 @@ void PrintGrasps(const planner::PlanStats& s, const std::vector<planner::Grasp>&
 namespace {
 
 void WriteScene(const std::filesystem::path& file, const sim::SimModel& model,
-                const superquadric::DecompositionTree& tree, const planner::PlanResult& result) {
+                const superquadric::DecompositionTree& tree, const planner::PlannerConfig& config,
+                const planner::PlanResult& result) {
   std::vector<geometry::TriangleMesh> meshes;
   std::vector<std::pair<std::string, Eigen::Vector4d>> names;
   meshes.push_back(model.mesh());
   names.emplace_back("object", Eigen::Vector4d(0.75, 0.75, 0.75, 1.0));
+  if (config.culler) {
+    // The occupied voxels within reach of the hand: the object's bounds in W grown by
+    // the hand's span.
+    const Eigen::Isometry3d& X_WO = config.culler->X_WO();
+    const Eigen::AlignedBox3d box_O = model.mesh().Bounds();
+    Eigen::AlignedBox3d region_W;
+    for (int corner = 0; corner < 8; ++corner) {
+      region_W.extend(X_WO * box_O.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner)));
+    }
+    const double reach = hand::HandSpan(model.hand());
+    region_W.min().array() -= reach;
+    region_W.max().array() += reach;
+    bool truncated = false;
+    meshes.push_back(environment::OccupiedMesh(config.culler->occupied(), region_W, X_WO, 50000, &truncated));
+    names.emplace_back("obstacles", Eigen::Vector4d(0.35, 0.45, 0.60, 0.6));
+    if (truncated) Warn("scene.glb shows the first 50000 occupied voxels near the object only");
+  }
   for (int id : tree.Leaves()) {
     meshes.push_back(superquadric::MakeMesh(tree.nodes[id].superquadric, 48));
     names.emplace_back("superquadric_node_" + std::to_string(id), Eigen::Vector4d(0.95, 0.75, 0.30, 0.35));
@@ -133,7 +153,7 @@ void WritePlanFiles(const std::filesystem::path& dir, const sim::SimModel& model
   json << archive::ToJson(plan);
   if (!json) throw std::runtime_error((dir / "grasps.json").string() + ": cannot write");
   archive::WriteBinary(dir / "grasps.pb", plan);
-  WriteScene(dir / "scene.glb", model, tree, result);
+  WriteScene(dir / "scene.glb", model, tree, config, result);
 }
 
 }  // namespace dtgrasp::cli

@@ -17,6 +17,7 @@
 #include "environment/culling.h"
 #include "environment/octree_io.h"
 #include "environment/scene.h"
+#include "environment/voxelise.h"
 #include "pose_option.h"
 #include "grasp_table.h"
 #include "plan_options.h"
@@ -57,23 +58,20 @@ std::shared_ptr<const environment::Culler> MakeCuller(const PlanOptions& o, cons
   }
   const Eigen::Isometry3d X_WO =
       o.object_pose.empty() ? Eigen::Isometry3d::Identity() : PoseFromList(o.object_pose, "--object-pose");
-  std::shared_ptr<octomap::OcTree> tree;
-  if (!o.env.empty()) {
-    tree = environment::LoadOctree(o.env);
-  } else {
-    tree = std::make_shared<octomap::OcTree>(kTableResolution);
-  }
+  std::shared_ptr<octomap::OcTree> tree =
+      o.env.empty() ? std::make_shared<octomap::OcTree>(kTableResolution) : environment::LoadOctree(o.env);
   if (o.table) {
     // The object resting on a table as scanned: O is W, z up, the table's top the plane
     // through the mesh's lowest point.
     if (!o.object_pose.empty()) throw std::invalid_argument("--table puts the object at W's origin: no --object-pose");
     environment::Scene scene;
     scene.table = environment::TableUnder(mesh);
-    const auto table = environment::MakeScene(scene, tree->getResolution());
-    for (auto it = table->begin_leafs(), end = table->end_leafs(); it != end; ++it) {
-      if (table->isNodeOccupied(*it)) tree->updateNode(it.getKey(), true);
+    std::shared_ptr<octomap::OcTree> table = environment::MakeScene(scene, tree->getResolution());
+    if (o.env.empty()) {
+      tree = std::move(table);
+    } else {
+      environment::InsertOccupied(*tree, *table);
     }
-    tree->updateInnerOccupancy();
   }
   return std::make_shared<const environment::Culler>(tree, X_WO, hand, o.clearance);
 }

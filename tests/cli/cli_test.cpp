@@ -105,6 +105,16 @@ TEST(CliTest, PlanCullsOnATableAndRefusesABadOctree) {
   std::stringstream text;
   text << json.rdbuf();
   EXPECT_NE(text.str().find("\"start_blocked\""), std::string::npos) << "grasps.json counts the culled candidates";
+  // The same table from make-scene (the mug's bounds grown by 0.3 m, its top at z = 0),
+  // alone or with --table on top: the same culling (the octrees are not copied leaky).
+  const auto culled = [&](const std::string& out) { return out.substr(out.find("culled "), out.find('\n', out.find("culled ")) - out.find("culled ")); };
+  ASSERT_EQ(RunCommand(kCli + " make-scene -o " + Quote(bt.string()) + " --table 0.714,0.68,0,0.03,0.017,0").exit_code, 0);
+  const auto scene = RunCommand(plan + " --env " + Quote(bt.string()));
+  const auto both = RunCommand(plan + " --env " + Quote(bt.string()) + " --table");
+  ASSERT_EQ(scene.exit_code, 0) << scene.err;
+  ASSERT_EQ(both.exit_code, 0) << both.err;
+  EXPECT_EQ(culled(scene.out), culled(table.out));
+  EXPECT_EQ(culled(both.out), culled(table.out));
   // A scene file with the table far below: nothing culled.
   ASSERT_EQ(RunCommand(kCli + " make-scene -o " + Quote(bt.string()) + " --table 1,1,-3").exit_code, 0);
   const auto far = RunCommand(plan + " --env " + Quote(bt.string()) + " --object-pose 0,0,0,1,0,0,0");

@@ -61,6 +61,28 @@ TEST(InsertMesh, ABoxOccupiesExactlyTheCellsItSpans) {
   EXPECT_EQ(n.surface, 240u - 64u);
 }
 
+TEST(OccupiedMesh, ShowsTheOutsideFacesOfTheVoxelsOutwardWound) {
+  octomap::OcTree tree(0.01);
+  InsertMesh(tree, objects::MakeBox(0.095, 0.055, 0.035, 3), At(0.05, 0.03, 0.02));
+  // In O, 1 m above W: the same cubes, moved.
+  const geometry::TriangleMesh mesh =
+      OccupiedMesh(tree, Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-1), Eigen::Vector3d::Constant(1)), At(0, 0, 1));
+  // The 10 x 6 x 4 cells' outside faces only: 2 (60 + 40 + 24) squares.
+  EXPECT_EQ(mesh.triangles.size(), 2u * 248u);
+  // Outward wound: the divergence theorem gives the cells' volume, positive.
+  double volume = 0.0;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    volume += mesh.vertices[tri[0]].dot(mesh.vertices[tri[1]].cross(mesh.vertices[tri[2]])) / 6.0;
+  }
+  EXPECT_NEAR(volume, 240 * 1e-6, 1e-9);
+  EXPECT_NEAR(mesh.Bounds().min().z(), -1.0, 1e-6);
+  bool truncated = false;
+  OccupiedMesh(tree, Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-1), Eigen::Vector3d::Constant(1)), At(0, 0, 0), 10,
+               &truncated);
+  EXPECT_TRUE(truncated);
+}
+
 TEST(InsertMesh, ARotatedBoxIsSolidAndStaysInsideItsGrownBounds) {
   octomap::OcTree tree(0.005);
   Eigen::Isometry3d X = At(0.1, -0.05, 0.2);
@@ -153,6 +175,24 @@ TEST(MakeScene, RefusesBadPartsNamingThem) {
   }
   EXPECT_THROW(MakeScene(Scene{}, 0.0), EnvironmentError);
   EXPECT_THROW(MakeScene(Scene{}, std::nan("")), EnvironmentError);
+}
+
+TEST(InsertOccupied, ExpandsPrunedLeaves) {
+  // A pruned table (large leaves inside) copied into an empty tree: the same cells.
+  Scene scene;
+  Table table;
+  table.size_x = table.size_y = 0.16;
+  table.thickness = 0.04;
+  scene.table = table;
+  const auto pruned = MakeScene(scene, 0.005);
+  ASSERT_LT(pruned->getNumLeafNodes(), OccupiedVoxels(*pruned));  // some leaves are pruned
+  octomap::OcTree copy(0.005);
+  EXPECT_EQ(InsertOccupied(copy, *pruned), OccupiedVoxels(*pruned));
+  EXPECT_EQ(OccupiedCells(copy), OccupiedCells(*pruned));
+  // Into a coarser tree: every 1 cm voxel whose centre the table covers.
+  octomap::OcTree coarse(0.01);
+  InsertOccupied(coarse, *pruned);
+  EXPECT_EQ(OccupiedVoxels(coarse), 16u * 16u * 4u);
 }
 
 TEST(CropObject, ClearsTheObjectFromAScanAndKeepsTheRest) {
