@@ -92,18 +92,10 @@ Dispatcher::Dispatcher(const DispatchConfig& config) : config_(config) { config_
 // --- Jobs ---
 
 void Dispatcher::AddRound(const JobId& id, RoundId round, std::uint32_t item_count, Time now) {
-  if (const auto it = jobs_.find(id); it != jobs_.end()) {
-    const Job& job = it->second;
-    const std::string where = "Dispatcher::AddRound(job " + id + ", round " + std::to_string(round) + "): ";
-    if (job.items_done != job.item_done.size()) {
-      throw std::logic_error(where + "its round " + std::to_string(job.round) + " is not complete (" +
-                             std::to_string(job.items_done) + " of " + std::to_string(job.item_done.size()) +
-                             " items): a job has one open round at a time");
-    }
-    if (round <= job.round) {
-      throw std::logic_error(where + "rounds must increase, and its current round is " +
-                             std::to_string(job.round));
-    }
+  if (const auto it = jobs_.find(id); it != jobs_.end() && round <= it->second.last) {
+    throw std::logic_error("Dispatcher::AddRound(job " + id + ", round " + std::to_string(round) +
+                           "): rounds must increase, and its last round is " +
+                           std::to_string(it->second.last));
   }
   auto [it, inserted] = jobs_.try_emplace(id);
   Job& job = it->second;
@@ -111,34 +103,31 @@ void Dispatcher::AddRound(const JobId& id, RoundId round, std::uint32_t item_cou
     job.order = next_order_++;
     order_[job.order] = id;
   }
-  // The previous round is complete, so none of its batches is outstanding or pending.
-  DTGRASP_DISPATCH_CHECK(job.batches_outstanding == 0);
-  job.round = round;
-  job.item_done.assign(item_count, false);
-  job.items_done = 0;
+  job.last = round;
+  Round& r = job.rounds[round];
+  r.item_done.assign(item_count, false);
   const std::size_t batches = (item_count + config_.batch_size - 1) / config_.batch_size;
-  job.first_batch = next_batch_;
+  r.first_batch = next_batch_;
   next_batch_ += batches;
-  job.batches.assign(batches, Batch{});
+  r.batches.assign(batches, Batch{});
   for (std::size_t i = 0; i < batches; ++i) {
-    job.batches[i].begin = static_cast<ItemIndex>(i * config_.batch_size);
-    job.batches[i].end =
+    r.batches[i].begin = static_cast<ItemIndex>(i * config_.batch_size);
+    r.batches[i].end =
         static_cast<ItemIndex>(std::min<std::size_t>((i + 1) * config_.batch_size, item_count));
   }
-  job.batches_done = 0;
-  job.returned.clear();
-  job.next_fresh = 0;
-  job.started = now;
+  r.started = now;
+  Forget(job);
 }
 
 bool Dispatcher::CancelJob(const JobId& id) {
   const auto it = jobs_.find(id);
   if (it == jobs_.end()) return false;
-  Job& job = it->second;
-  for (std::size_t i = 0; i < job.batches.size(); ++i) {
-    if (job.batches[i].state == BatchState::kOutstanding) Release(job, i);
+  for (auto& [round_id, round] : it->second.rounds) {
+    for (std::size_t i = 0; i < round.batches.size(); ++i) {
+      if (round.batches[i].state == BatchState::kOutstanding) Release(round, i);
+    }
   }
-  order_.erase(job.order);
+  order_.erase(it->second.order);
   jobs_.erase(it);
   return true;
 }
@@ -147,10 +136,12 @@ bool Dispatcher::RemoveJob(const JobId& id) {
   const auto it = jobs_.find(id);
   if (it == jobs_.end()) return false;
   const Job& job = it->second;
-  if (job.items_done != job.item_done.size()) {
-    throw std::logic_error("Dispatcher::RemoveJob(job " + id + "): its round " + std::to_string(job.round) +
-                           " is not complete (" + std::to_string(job.items_done) + " of " +
-                           std::to_string(job.item_done.size()) + " items): CancelJob a running job");
+  // Complete rounds before the first open one are forgotten: the first round kept is it.
+  const auto& [round_id, round] = *job.rounds.begin();
+  if (!round.complete()) {
+    throw std::logic_error("Dispatcher::RemoveJob(job " + id + "): its round " + std::to_string(round_id) +
+                           " is not complete (" + std::to_string(round.items_done) + " of " +
+                           std::to_string(round.item_done.size()) + " items): CancelJob a running job");
   }
   order_.erase(job.order);
   jobs_.erase(it);
@@ -193,18 +184,19 @@ std::vector<Event> Dispatcher::Expire(Time now) {
       events.insert(events.end(), lost.begin(), lost.end());
     }
   }
-  std::vector<std::pair<BatchId, JobId>> due;
-  for (const auto& [batch_id, job_id] : outstanding_) {
-    const Job& job = jobs_.at(job_id);
-    if (job.batches[batch_id - job.first_batch].deadline <= now) due.emplace_back(batch_id, job_id);
+  std::vector<std::pair<BatchId, Place>> due;
+  for (const auto& [batch_id, place] : outstanding_) {
+    const Round& round = RoundOf(place);
+    if (round.batches[batch_id - round.first_batch].deadline <= now) due.emplace_back(batch_id, place);
   }
-  for (const auto& [batch_id, job_id] : due) {
-    Job& job = jobs_.at(job_id);
-    const std::size_t index = batch_id - job.first_batch;
-    const Batch& batch = job.batches[index];
-    events.push_back({Event::Kind::kDeadlinePassed, batch.holder, job_id, job.round, batch_id, batch.epoch});
+  for (const auto& [batch_id, place] : due) {
+    Round& round = RoundOf(place);
+    const std::size_t index = batch_id - round.first_batch;
+    const Batch& batch = round.batches[index];
+    events.push_back(
+        {Event::Kind::kDeadlinePassed, batch.holder, place.job, place.round, batch_id, batch.epoch});
     ++workers_.at(batch.holder).deadlines_missed;
-    TakeBack(job, index);
+    TakeBack(round, index);
   }
   return events;
 }
@@ -214,16 +206,18 @@ std::vector<Assignment> Dispatcher::Assign(Time now) {
   while (true) {
     // The next job after the last one served, round-robin, that has a pending batch.
     const JobId* job_id = nullptr;
-    std::optional<std::size_t> index;
+    std::optional<std::pair<RoundId, std::size_t>> next;
     auto it = last_served_ ? order_.upper_bound(*last_served_) : order_.begin();
-    for (std::size_t k = 0; k < order_.size() && !index; ++k, ++it) {
+    for (std::size_t k = 0; k < order_.size() && !next; ++k, ++it) {
       if (it == order_.end()) it = order_.begin();
-      index = NextPending(jobs_.at(it->second));
+      next = NextPending(jobs_.at(it->second));
       job_id = &it->second;
     }
-    if (!index) break;
+    if (!next) break;
+    const auto [round_id, index] = *next;
     Job& job = jobs_.at(*job_id);
-    Batch& batch = job.batches[*index];
+    Round& round = job.rounds.at(round_id);
+    Batch& batch = round.batches[index];
     const WorkerId* worker_id = PickWorker(batch, now);
     if (worker_id == nullptr) break;
     Worker& worker = workers_.at(*worker_id);
@@ -231,27 +225,27 @@ std::vector<Assignment> Dispatcher::Assign(Time now) {
     Assignment a;
     a.worker = *worker_id;
     a.job = *job_id;
-    a.round = job.round;
-    a.batch = job.first_batch + *index;
+    a.round = round_id;
+    a.batch = round.first_batch + index;
     for (ItemIndex item = batch.begin; item < batch.end; ++item) {
-      if (!job.item_done[item]) a.items.push_back(item);
+      if (!round.item_done[item]) a.items.push_back(item);
     }
     DTGRASP_DISPATCH_CHECK(!a.items.empty() && batch.state == BatchState::kPending);
     a.epoch = ++batch.epoch;
     a.deadline = now + config_.Deadline(a.items.size());
 
-    if (*index >= job.next_fresh) {
-      DTGRASP_DISPATCH_CHECK(*index == job.next_fresh);
-      ++job.next_fresh;
+    if (index >= round.next_fresh) {
+      DTGRASP_DISPATCH_CHECK(index == round.next_fresh);
+      ++round.next_fresh;
     } else {
-      DTGRASP_DISPATCH_CHECK(job.returned.erase(*index) == 1);
+      DTGRASP_DISPATCH_CHECK(round.returned.erase(index) == 1);
     }
     batch.state = BatchState::kOutstanding;
     batch.holder = *worker_id;
     batch.deadline = a.deadline;
-    ++job.batches_outstanding;
+    ++round.batches_outstanding;
     worker.held.insert(a.batch);
-    outstanding_.emplace(a.batch, *job_id);
+    outstanding_.emplace(a.batch, Place{*job_id, round_id});
     last_served_ = job.order;
     assignments.push_back(std::move(a));
   }
@@ -274,41 +268,44 @@ ResultOutcome Dispatcher::OnResult(const WorkerId& worker_id, const JobId& job_i
     return out;
   }
   Job& job = job_it->second;
-  if (round != job.round) {
+  const auto round_it = job.rounds.find(round);
+  if (round_it == job.rounds.end()) {
     out.status = ResultStatus::kUnknownRound;
     return out;
   }
-  if (batch_id < job.first_batch || batch_id - job.first_batch >= job.batches.size()) {
+  Round& r = round_it->second;
+  if (batch_id < r.first_batch || batch_id - r.first_batch >= r.batches.size()) {
     out.status = ResultStatus::kUnknownBatch;
     return out;
   }
-  const std::size_t index = batch_id - job.first_batch;
-  Batch& batch = job.batches[index];
+  const std::size_t index = batch_id - r.first_batch;
+  Batch& batch = r.batches[index];
   if (item < batch.begin || item >= batch.end) {
     out.status = ResultStatus::kUnknownItem;
     return out;
   }
   out.other_epoch = epoch != batch.epoch;
-  if (job.item_done[item]) {
+  if (r.item_done[item]) {
     out.status = ResultStatus::kDuplicate;
     return out;
   }
   out.status = ResultStatus::kNew;
-  job.item_done[item] = true;
-  ++job.items_done;
+  r.item_done[item] = true;
+  ++r.items_done;
   ++batch.done;
   if (worker != nullptr) ++worker->items_done;
   if (batch.done == batch.end - batch.begin) {
     if (batch.state == BatchState::kOutstanding) {
-      Release(job, index);
+      Release(r, index);
     } else {
-      job.returned.erase(index);  // pending: taken back, or never assigned (then not in the set)
+      r.returned.erase(index);  // pending: taken back, or never assigned (then not in the set)
     }
     batch.state = BatchState::kDone;
-    ++job.batches_done;
+    ++r.batches_done;
     out.batch_done = true;
   }
-  out.round_complete = job.items_done == job.item_done.size();
+  out.round_complete = r.complete();
+  if (out.round_complete) Forget(job);  // `r` may be gone from here on
   return out;
 }
 
@@ -333,7 +330,7 @@ BatchResultsOutcome Dispatcher::OnBatchResults(const WorkerId& worker, const Job
 
 bool Dispatcher::RoundComplete(const JobId& id) const {
   const auto it = jobs_.find(id);
-  return it != jobs_.end() && it->second.items_done == it->second.item_done.size();
+  return it != jobs_.end() && it->second.rounds.begin()->second.complete();
 }
 
 std::optional<JobProgress> Dispatcher::Progress(const JobId& id) const {
@@ -353,9 +350,9 @@ std::optional<Time> Dispatcher::NextDeadline() const {
   const auto consider = [&next](Time t) {
     if (!next || t < *next) next = t;
   };
-  for (const auto& [batch_id, job_id] : outstanding_) {
-    const Job& job = jobs_.at(job_id);
-    consider(job.batches[batch_id - job.first_batch].deadline);
+  for (const auto& [batch_id, place] : outstanding_) {
+    const Round& round = RoundOf(place);
+    consider(round.batches[batch_id - round.first_batch].deadline);
   }
   for (const auto& [id, worker] : workers_) {
     if (worker.state == WorkerState::kAlive) consider(worker.last_heard + config_.worker_timeout);
@@ -373,10 +370,10 @@ std::vector<WorkerInfo> Dispatcher::Workers() const {
 
 std::vector<OutstandingBatch> Dispatcher::Outstanding() const {
   std::vector<OutstandingBatch> out;
-  for (const auto& [batch_id, job_id] : outstanding_) {
-    const Job& job = jobs_.at(job_id);
-    const Batch& batch = job.batches[batch_id - job.first_batch];
-    out.push_back({batch_id, batch.holder, job_id, job.round, batch.epoch,
+  for (const auto& [batch_id, place] : outstanding_) {
+    const Round& round = RoundOf(place);
+    const Batch& batch = round.batches[batch_id - round.first_batch];
+    out.push_back({batch_id, batch.holder, place.job, place.round, batch.epoch,
                    static_cast<std::size_t>(batch.end - batch.begin) - batch.done, batch.deadline});
   }
   return out;
@@ -384,13 +381,16 @@ std::vector<OutstandingBatch> Dispatcher::Outstanding() const {
 
 // --- Private ---
 
-std::optional<std::size_t> Dispatcher::NextPending(Job& job) {
-  if (!job.returned.empty()) return *job.returned.begin();
-  // Batches never assigned may be done already (results sent without an assignment).
-  while (job.next_fresh < job.batches.size() && job.batches[job.next_fresh].state == BatchState::kDone) {
-    ++job.next_fresh;
+std::optional<std::pair<RoundId, std::size_t>> Dispatcher::NextPending(Job& job) {
+  for (auto& [id, round] : job.rounds) {
+    if (!round.returned.empty()) return std::make_pair(id, *round.returned.begin());
+    // Batches never assigned may be done already (results sent without an assignment).
+    while (round.next_fresh < round.batches.size() &&
+           round.batches[round.next_fresh].state == BatchState::kDone) {
+      ++round.next_fresh;
+    }
+    if (round.next_fresh < round.batches.size()) return std::make_pair(id, round.next_fresh);
   }
-  if (job.next_fresh < job.batches.size()) return job.next_fresh;
   return std::nullopt;
 }
 
@@ -433,23 +433,31 @@ void Dispatcher::HearFrom(Worker& worker, Time now) {
   }
 }
 
-WorkerId Dispatcher::Release(Job& job, std::size_t index) {
-  Batch& batch = job.batches[index];
+WorkerId Dispatcher::Release(Round& round, std::size_t index) {
+  Batch& batch = round.batches[index];
   DTGRASP_DISPATCH_CHECK(batch.state == BatchState::kOutstanding);
-  const BatchId id = job.first_batch + index;
+  const BatchId id = round.first_batch + index;
   const auto worker = workers_.find(batch.holder);
   DTGRASP_DISPATCH_CHECK(worker != workers_.end() && worker->second.held.erase(id) == 1);
   DTGRASP_DISPATCH_CHECK(outstanding_.erase(id) == 1);
-  DTGRASP_DISPATCH_CHECK(job.batches_outstanding > 0);
-  --job.batches_outstanding;
+  DTGRASP_DISPATCH_CHECK(round.batches_outstanding > 0);
+  --round.batches_outstanding;
   return std::exchange(batch.holder, WorkerId());
 }
 
-void Dispatcher::TakeBack(Job& job, std::size_t index) {
-  Batch& batch = job.batches[index];
-  batch.previous = Release(job, index);
+void Dispatcher::TakeBack(Round& round, std::size_t index) {
+  Batch& batch = round.batches[index];
+  batch.previous = Release(round, index);
   batch.state = BatchState::kPending;
-  job.returned.insert(index);
+  round.returned.insert(index);
+}
+
+void Dispatcher::Forget(Job& job) {
+  while (job.rounds.size() > 1 && job.rounds.begin()->second.complete()) {
+    // Complete: none of its batches is outstanding or pending.
+    DTGRASP_DISPATCH_CHECK(job.rounds.begin()->second.batches_outstanding == 0);
+    job.rounds.erase(job.rounds.begin());
+  }
 }
 
 std::vector<Event> Dispatcher::Lose(const WorkerId& id, Worker& worker, Event::Kind kind) {
@@ -458,28 +466,30 @@ std::vector<Event> Dispatcher::Lose(const WorkerId& id, Worker& worker, Event::K
   events[0].worker = id;
   const std::set<BatchId> held = worker.held;  // TakeBack erases from worker.held
   for (const BatchId batch_id : held) {
-    const JobId job_id = outstanding_.at(batch_id);
-    Job& job = jobs_.at(job_id);
-    const std::size_t index = batch_id - job.first_batch;
+    const Place place = outstanding_.at(batch_id);
+    Round& round = RoundOf(place);
+    const std::size_t index = batch_id - round.first_batch;
     events.push_back(
-        {Event::Kind::kBatchReturned, id, job_id, job.round, batch_id, job.batches[index].epoch});
-    TakeBack(job, index);
+        {Event::Kind::kBatchReturned, id, place.job, place.round, batch_id, round.batches[index].epoch});
+    TakeBack(round, index);
   }
   worker.state = WorkerState::kLost;
   return events;
 }
 
 JobProgress Dispatcher::MakeProgress(const JobId& id, const Job& job) const {
+  const auto& [round_id, round] = *job.rounds.begin();  // the earliest open round, or the last
   JobProgress p;
   p.job = id;
-  p.round = job.round;
-  p.items = job.item_done.size();
-  p.items_done = job.items_done;
-  p.batches = job.batches.size();
-  p.batches_done = job.batches_done;
-  p.batches_outstanding = job.batches_outstanding;
+  p.round = round_id;
+  p.items = round.item_done.size();
+  p.items_done = round.items_done;
+  p.batches = round.batches.size();
+  p.batches_done = round.batches_done;
+  p.batches_outstanding = round.batches_outstanding;
   p.batches_pending = p.batches - p.batches_done - p.batches_outstanding;
-  p.started = job.started;
+  p.started = round.started;
+  for (const auto& [later_id, later] : job.rounds) p.open_rounds += later.complete() ? 0 : 1;
   return p;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // The distributed planner's work bookkeeping (docs/conventions.md §1: the logic lives here,
 // the candidates service only wires it to DDS topics). A Dispatcher hands the candidate
-// grasps of each job's current planning round (one tree level) to simulation workers in
+// grasps of each job's planning rounds (one tree level each) to simulation workers in
 // batches and counts their results, while workers come and go (killed, stopped and
 // resumed, cut off) and results arrive twice or late. No threads, no DDS, no clock of its
 // own: the caller passes the time into every call (tests use a simulated clock).
@@ -14,6 +14,16 @@
 // deterministic and valid whoever computed them: the first result for (job, round, item)
 // counts (ResultStatus::kNew), from any worker and any epoch; every later one is a
 // kDuplicate. A batch is done when all its items are in, however they arrived.
+//
+// Rounds. A job's rounds increase from one AddRound to the next, and a round may be added
+// while earlier ones are still open (incomplete): outside greedy mode no decision waits
+// for results, so the candidates service adds every round of such a job at once and the
+// workers never idle at the end of a round; in greedy mode it adds the next round only
+// when the last one is complete. Each open round counts its own items (item 3 of round 1
+// and item 3 of round 2 are different items) and completes on its own, in whatever order
+// results arrive. A complete round is forgotten once every earlier round is complete too
+// and a later one exists (late results for it are then kUnknownRound); until then, and
+// for the job's last round until the job is removed, late results are kDuplicate.
 //
 // Epochs. A batch's epoch is 0 until it is first assigned and grows by one each time it
 // is (re)assigned; an Assignment names (batch, epoch). A result from another epoch than
@@ -51,9 +61,11 @@
 // no worker has credit. The batch comes from the jobs round-robin, in the order the jobs
 // were first submitted (their first AddRound): after a batch of job A, the next is the
 // next job after A with pending work, so a big job does not starve a small one. Within a
-// job, returned batches (taken back from lost or late workers, lowest batch id first) come
-// before batches never assigned (in item order), so the round that was started finishes
-// first. Each batch goes to the eligible worker with the most free credit (ties: the
+// job, the batch comes from its earliest round with pending work, and within a round
+// returned batches (taken back from lost or late workers, lowest batch id first) come
+// before batches never assigned (in item order): so the rounds finish in planning order
+// as far as the workers allow, and a returned batch of an earlier round goes out before
+// any new batch of a later one. Each batch goes to the eligible worker with the most free credit (ties: the
 // smallest id), which spreads work across workers. All containers are ordered: the same
 // calls give the same assignments and events.
 //
@@ -63,8 +75,8 @@
 // Errors (docs/conventions.md §5). Whatever comes from other processes — worker ids,
 // job ids, rounds, batch ids, epochs, item indices in results, slot counts — is never an
 // exception: unknown or out-of-range values are outcomes (ResultStatus::kUnknown…,
-// `false` returns). Misuse by the caller (a round added while the job's previous one is
-// incomplete, rounds not increasing, removing a job that is still running) throws
+// `false` returns). Misuse by the caller (rounds not increasing, removing a job that
+// still has an open round) throws
 // std::logic_error; a bad config throws std::invalid_argument; a broken invariant of the
 // Dispatcher itself aborts with file and line.
 //
@@ -77,6 +89,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace dtgrasp::dispatch {
@@ -153,8 +166,8 @@ enum class ResultStatus {
   kNew,           ///< the first result for (job, round, item): counted; forward and store it
   kDuplicate,     ///< the item already has a result: ignore this one
   kUnknownJob,    ///< no such job (never added, cancelled or removed)
-  kUnknownRound,  ///< not the job's current round (an earlier one is complete; a later one does not exist)
-  kUnknownBatch,  ///< no such batch in the job's current round
+  kUnknownRound,  ///< not a round of the job the Dispatcher has (never added, or complete and forgotten)
+  kUnknownBatch,  ///< no such batch in that round
   kUnknownItem,   ///< the item is not one of that batch's
 };
 
@@ -172,8 +185,9 @@ struct ResultOutcome {
   bool other_epoch = false;
   /// This result completed its batch (its holder, if any, has the credit back).
   bool batch_done = false;
-  /// This result completed the round: true for exactly one result of each round with
-  /// items (a round of 0 items is complete at AddRound).
+  /// This result completed its round (`round`; earlier rounds may still be open): true
+  /// for exactly one result of each round with items (a round of 0 items is complete at
+  /// AddRound).
   bool round_complete = false;
 };
 
@@ -187,7 +201,7 @@ struct BatchResultsOutcome {
   bool round_complete = false;       ///< one of them completed the round
 };
 
-/// A job's current round.
+/// A job's earliest open round; when no round is open, its last round (complete).
 struct JobProgress {
   JobId job;
   RoundId round = 0;
@@ -198,6 +212,7 @@ struct JobProgress {
   std::size_t batches_outstanding = 0;  ///< held by a worker
   std::size_t batches_pending = 0;      ///< waiting for a worker (never assigned or taken back)
   Time started;                         ///< the `now` of its AddRound
+  std::size_t open_rounds = 0;          ///< rounds of the job not complete, this one included
   bool complete() const { return items_done == items; }
 };
 
@@ -238,10 +253,11 @@ class Dispatcher {
 
   // --- Jobs (calls of the service itself: misuse throws std::logic_error) ---
 
-  /// Registers items 0..item_count-1 of `job`'s round `round` and makes them pending.
-  /// A new job joins the round-robin order at its end. A round of 0 items is complete at
-  /// once. Throws std::logic_error, changing nothing, when the job's current round is not
-  /// complete (a job has one open round at a time) or `round` is not greater than it.
+  /// Registers items 0..item_count-1 of `job`'s round `round` and makes them pending,
+  /// after the pending batches of the job's earlier open rounds. A new job joins the
+  /// round-robin order at its end. A round of 0 items is complete at once. Throws
+  /// std::logic_error, changing nothing, when `round` is not greater than the job's last
+  /// round.
   void AddRound(const JobId& job, RoundId round, std::uint32_t item_count, Time now);
 
   /// Drops the job's pending and outstanding work and forgets it: its workers have their
@@ -249,8 +265,8 @@ class Dispatcher {
   /// nothing) for an unknown job (a cancel request is network input).
   bool CancelJob(const JobId& job);
 
-  /// Forgets a job whose current round is complete. Returns false for an unknown job;
-  /// throws std::logic_error for a job whose round is not complete (CancelJob that).
+  /// Forgets a job whose rounds are all complete. Returns false for an unknown job;
+  /// throws std::logic_error for a job with an open round (CancelJob that).
   bool RemoveJob(const JobId& job);
 
   // --- Workers (network input: never throws) ---
@@ -293,11 +309,12 @@ class Dispatcher {
 
   // --- Queries ---
 
-  /// Whether `job`'s current round has every result (false for an unknown job).
+  /// Whether every round of `job` added so far has every result (false for an unknown
+  /// job): Progress(job)->complete().
   bool RoundComplete(const JobId& job) const;
-  /// The job's current round, or nullopt for an unknown job.
+  /// The job's earliest open round (or its last, complete), or nullopt for an unknown job.
   std::optional<JobProgress> Progress(const JobId& job) const;
-  /// Every job's current round, in round-robin (submission) order.
+  /// Progress of every job, in round-robin (submission) order.
   std::vector<JobProgress> Jobs() const;
   /// The earliest time at which Expire has something to do: the first deadline of an
   /// outstanding batch or the first lease of an alive worker to run out; nullopt when
@@ -319,9 +336,7 @@ class Dispatcher {
     WorkerId previous;  ///< the worker it was last taken from ("" = none)
     Time deadline;      ///< when outstanding
   };
-  struct Job {
-    std::uint64_t order = 0;  ///< position in the round-robin (submission order)
-    RoundId round = 0;
+  struct Round {
     std::vector<bool> item_done;
     std::size_t items_done = 0;
     BatchId first_batch = 0;  ///< the round's batches are ids first_batch + index
@@ -331,6 +346,18 @@ class Dispatcher {
     std::set<std::size_t> returned;  ///< pending batches taken back, by index
     std::size_t next_fresh = 0;      ///< batches from here on were never assigned
     Time started;
+    bool complete() const { return items_done == item_done.size(); }
+  };
+  struct Job {
+    std::uint64_t order = 0;  ///< position in the round-robin (submission order)
+    RoundId last = 0;         ///< the round added last
+    /// By round: the earliest open one and every later one (the last is kept when complete).
+    std::map<RoundId, Round> rounds;
+  };
+  /// Where an outstanding batch is.
+  struct Place {
+    JobId job;
+    RoundId round = 0;
   };
   struct Worker {
     std::uint32_t slots = 0;
@@ -341,18 +368,24 @@ class Dispatcher {
     Time last_heard;
   };
 
-  /// Index of the job's next pending batch (returned first, then fresh), if any.
-  static std::optional<std::size_t> NextPending(Job& job);
+  /// The job's next pending batch (its earliest round with one; there returned first,
+  /// then fresh) as (round, index), if any.
+  static std::optional<std::pair<RoundId, std::size_t>> NextPending(Job& job);
   /// The worker a batch goes to now, or nullptr when no alive worker has credit.
   const WorkerId* PickWorker(const Batch& batch, Time now) const;
   std::size_t Credit(const Worker& worker) const;
   bool LeaseRunOut(const Worker& worker, Time now) const;
   void HearFrom(Worker& worker, Time now);
-  /// Takes the outstanding batch `index` of `job` from its holder back to pending.
-  void TakeBack(Job& job, std::size_t index);
-  /// Drops the outstanding batch `index` of `job` from its holder's books and the index
+  /// Takes the outstanding batch `index` of `round` from its holder back to pending.
+  void TakeBack(Round& round, std::size_t index);
+  /// Drops the outstanding batch `index` of `round` from its holder's books and the index
   /// outstanding_ (it is done, taken back or cancelled); returns the holder.
-  WorkerId Release(Job& job, std::size_t index);
+  WorkerId Release(Round& round, std::size_t index);
+  /// Forgets the job's complete rounds that have no open round before them, but the last.
+  static void Forget(Job& job);
+  /// The round of an outstanding batch.
+  Round& RoundOf(const Place& place) { return jobs_.at(place.job).rounds.at(place.round); }
+  const Round& RoundOf(const Place& place) const { return jobs_.at(place.job).rounds.at(place.round); }
   /// The worker's batches back to pending; kWorkerLost or kWorkerGone, then kBatchReturned.
   std::vector<Event> Lose(const WorkerId& id, Worker& worker, Event::Kind kind);
   JobProgress MakeProgress(const JobId& id, const Job& job) const;
@@ -363,7 +396,7 @@ class Dispatcher {
   std::uint64_t next_order_ = 0;
   std::optional<std::uint64_t> last_served_;  ///< order of the job that got the last batch
   std::map<WorkerId, Worker> workers_;
-  std::map<BatchId, JobId> outstanding_;  ///< outstanding batch -> its job
+  std::map<BatchId, Place> outstanding_;  ///< outstanding batch -> its job and round
   BatchId next_batch_ = 1;
 };
 

@@ -47,6 +47,17 @@ std::size_t OutstandingOf(const Dispatcher& d, const WorkerId& worker) {
   return 0;
 }
 
+/// What WorkerLost(worker) says when the worker held `batches` of job "job", (round, batch)
+/// by batch id, each at epoch 1.
+std::vector<Event> LostHolding(const WorkerId& worker,
+                               const std::vector<std::pair<RoundId, BatchId>>& batches) {
+  std::vector<Event> events = {{Event::Kind::kWorkerLost, worker, "", 0, 0, 0}};
+  for (const auto& [round, batch] : batches) {
+    events.push_back({Event::Kind::kBatchReturned, worker, "job", round, batch, 1});
+  }
+  return events;
+}
+
 /// What the service would keep: every kNew item, which must be new to it too, and how
 /// often each round was reported complete.
 class Ledger {
@@ -175,12 +186,7 @@ TEST(DispatcherTest, LostWorkersBatchesGoToTheOtherWithANewEpoch) {
   // a answers half of its first batch, then DDS reports it lost.
   ledger.Send(d, "a", first[0], Range(0, 8), now);
   const std::vector<Event> events = d.WorkerLost("a");
-  const std::vector<Event> expected = {
-      {Event::Kind::kWorkerLost, "a", "", 0, 0, 0},
-      {Event::Kind::kBatchReturned, "a", "job", 1, first[0].batch, 1},
-      {Event::Kind::kBatchReturned, "a", "job", 1, first[2].batch, 1},
-  };
-  EXPECT_EQ(events, expected);
+  EXPECT_EQ(events, LostHolding("a", {{1, first[0].batch}, {1, first[2].batch}}));
   EXPECT_EQ(ToString(events[1]),
             "batch returned: worker a job job round 1 batch " + std::to_string(first[0].batch) + " epoch 1");
   EXPECT_TRUE(d.WorkerLost("a").empty());
@@ -520,9 +526,10 @@ TEST(DispatcherTest, RoundsFollowEachOther) {
   EXPECT_TRUE(d.Assign(now).empty());
   DTGRASP_EXPECT_THROWS_MESSAGE(d.AddRound("job", 3, 5, now), std::logic_error, "rounds must increase");
   d.AddRound("job", 4, 5, now);
-  DTGRASP_EXPECT_THROWS_MESSAGE(d.AddRound("job", 5, 5, now), std::logic_error,
-                                "its round 4 is not complete (0 of 5 items)");
-  DTGRASP_EXPECT_THROWS_MESSAGE(d.RemoveJob("job"), std::logic_error, "CancelJob a running job");
+  DTGRASP_EXPECT_THROWS_MESSAGE(d.AddRound("job", 4, 5, now), std::logic_error,
+                                "rounds must increase, and its last round is 4");
+  DTGRASP_EXPECT_THROWS_MESSAGE(d.RemoveJob("job"), std::logic_error,
+                                "its round 4 is not complete (0 of 5 items): CancelJob a running job");
   Drain(d, ledger, now);
   EXPECT_EQ(ledger.Completions("job", 4), 1);
   d.AddRound("job", 5, 5, now);
@@ -532,6 +539,196 @@ TEST(DispatcherTest, RoundsFollowEachOther) {
   EXPECT_EQ(d.OnResult("a", "job", 4, 1, 1, 0, now).status, ResultStatus::kUnknownRound);
   EXPECT_TRUE(d.RemoveJob("job"));
   EXPECT_EQ(d.OnResult("a", "job", 5, 2, 1, 0, now).status, ResultStatus::kUnknownJob);
+}
+
+// --- Rounds ahead (outside greedy mode the candidates service adds every round at once) ---
+
+TEST(DispatcherTest, TwoRoundsOutstandingGoOutInRoundOrder) {
+  Dispatcher d;  // batches of 16, at most 4 per worker
+  const Time t0 = At(0s);
+  d.WorkerStatus("a", 4, t0);
+  d.AddRound("job", 1, 20, t0);  // 2 batches
+  d.AddRound("job", 2, 40, t0);  // 3 batches, before round 1 is complete
+  JobProgress p = *d.Progress("job");
+  EXPECT_EQ(p.round, 1u);
+  EXPECT_EQ(p.open_rounds, 2u);
+  EXPECT_FALSE(d.RoundComplete("job"));
+  const std::vector<Assignment> as = d.Assign(t0);
+  ASSERT_EQ(as.size(), 4u);
+  const std::vector<std::pair<RoundId, std::vector<ItemIndex>>> expected = {
+      {1, Range(0, 16)}, {1, Range(16, 20)}, {2, Range(0, 16)}, {2, Range(16, 32)}};
+  for (std::size_t k = 0; k < as.size(); ++k) {
+    EXPECT_EQ(as[k].round, expected[k].first) << k;
+    EXPECT_EQ(as[k].items, expected[k].second) << k;
+    EXPECT_EQ(as[k].epoch, 1u);
+  }
+  EXPECT_EQ(as[1].batch + 1, as[2].batch);  // batch ids go on across rounds
+  std::vector<RoundId> rounds;
+  for (const OutstandingBatch& o : d.Outstanding()) rounds.push_back(o.round);
+  EXPECT_EQ(rounds, (std::vector<RoundId>{1, 1, 2, 2}));
+  p = *d.Progress("job");
+  EXPECT_EQ(p.batches_outstanding, 2u);  // of round 1
+  EXPECT_EQ(p.batches_pending, 0u);
+}
+
+TEST(DispatcherTest, ResultsOfALaterRoundCountBeforeTheEarlierRoundCompletes) {
+  DispatchConfig config;
+  config.max_batches_per_worker = 100;
+  Dispatcher d(config);
+  Ledger ledger;
+  Time now = At(0s);
+  d.WorkerStatus("a", 100, now);
+  d.AddRound("job", 1, 32, now);
+  d.AddRound("job", 2, 20, now);
+  d.AddRound("job", 3, 0, now);  // nothing to do: complete at once, behind the open rounds
+  EXPECT_EQ(d.Progress("job")->open_rounds, 2u);
+  const std::vector<Assignment> as = d.Assign(now);
+  ASSERT_EQ(as.size(), 4u);  // round 1: 2 batches, round 2: 2
+
+  // Round 2 completes first; round 1 is still the job's earliest open round.
+  now += 1s;
+  ledger.Answer(d, as[3], now);
+  const BatchResultsOutcome two = ledger.Answer(d, as[2], now);
+  EXPECT_EQ(two.new_items, 16u);
+  EXPECT_TRUE(two.round_complete);
+  EXPECT_EQ(ledger.Completions("job", 2), 1);
+  JobProgress p = *d.Progress("job");
+  EXPECT_EQ(p.round, 1u);
+  EXPECT_EQ(p.items_done, 0u);
+  EXPECT_EQ(p.open_rounds, 1u);
+  EXPECT_FALSE(d.RoundComplete("job"));
+  DTGRASP_EXPECT_THROWS_MESSAGE(d.RemoveJob("job"), std::logic_error,
+                                "its round 1 is not complete (0 of 32 items)");
+  // Round 2 waits for round 1 and is not forgotten: a late copy is a duplicate.
+  EXPECT_EQ(ledger.Answer(d, as[2], now).status, std::vector<ResultStatus>(16, ResultStatus::kDuplicate));
+
+  ledger.Answer(d, as[0], now);
+  const BatchResultsOutcome one = ledger.Answer(d, as[1], now);
+  EXPECT_TRUE(one.round_complete);
+  EXPECT_EQ(ledger.Completions("job", 1), 1);
+  EXPECT_EQ(ledger.Completions("job", 2), 1);
+  p = *d.Progress("job");
+  EXPECT_EQ(p.round, 3u);  // every round complete: the last one
+  EXPECT_EQ(p.open_rounds, 0u);
+  EXPECT_TRUE(d.RoundComplete("job"));
+  // Rounds 1 and 2 are forgotten now.
+  EXPECT_EQ(d.OnResult("a", "job", 1, as[0].batch, 1, 0, now).status, ResultStatus::kUnknownRound);
+  EXPECT_EQ(d.OnResult("a", "job", 2, as[2].batch, 1, 0, now).status, ResultStatus::kUnknownRound);
+  EXPECT_TRUE(d.Outstanding().empty());
+  EXPECT_EQ(OutstandingOf(d, "a"), 0u);
+  EXPECT_TRUE(d.RemoveJob("job"));
+}
+
+TEST(DispatcherTest, DedupeIsPerRound) {
+  Dispatcher d;
+  const Time t0 = At(0s);
+  d.WorkerStatus("a", 4, t0);
+  d.AddRound("job", 1, 16, t0);
+  d.AddRound("job", 2, 16, t0);
+  const std::vector<Assignment> as = d.Assign(t0);
+  ASSERT_EQ(as.size(), 2u);
+  // Item 0 of round 1 and item 0 of round 2 are different items: both new.
+  EXPECT_EQ(d.OnResult("a", "job", 1, as[0].batch, 1, 0, t0).status, ResultStatus::kNew);
+  EXPECT_EQ(d.OnResult("a", "job", 2, as[1].batch, 1, 0, t0).status, ResultStatus::kNew);
+  EXPECT_EQ(d.OnResult("a", "job", 2, as[1].batch, 1, 0, t0).status, ResultStatus::kDuplicate);
+  // A batch belongs to its own round only.
+  EXPECT_EQ(d.OnResult("a", "job", 2, as[0].batch, 1, 1, t0).status, ResultStatus::kUnknownBatch);
+  EXPECT_EQ(d.OnResult("a", "job", 1, as[1].batch, 1, 1, t0).status, ResultStatus::kUnknownBatch);
+  EXPECT_EQ(d.OnResult("a", "job", 3, as[1].batch, 1, 1, t0).status, ResultStatus::kUnknownRound);
+  EXPECT_EQ(d.Progress("job")->items_done, 1u);
+  const BatchResultsOutcome rest = d.OnBatchResults("a", "job", 2, as[1].batch, 1, as[1].items, t0);
+  EXPECT_EQ(rest.new_items, 15u);
+  EXPECT_EQ(rest.status[0], ResultStatus::kDuplicate);
+  EXPECT_TRUE(rest.round_complete);
+  EXPECT_EQ(OutstandingOf(d, "a"), 1u);  // round 2's batch is done, round 1's is not
+}
+
+TEST(DispatcherTest, LostWorkerHoldingBatchesOfTwoRoundsReturnsThemEarlierRoundFirst) {
+  Dispatcher d;
+  Ledger ledger;
+  Time now = At(0s);
+  d.WorkerStatus("a", 2, now);
+  d.WorkerStatus("b", 1, now);
+  d.AddRound("job", 1, 16, now);  // 1 batch
+  d.AddRound("job", 2, 48, now);  // 3 batches
+  const std::vector<Assignment> first = d.Assign(now);
+  ASSERT_EQ(first.size(), 3u);
+  EXPECT_EQ(WorkersOf(first), (std::vector<WorkerId>{"a", "a", "b"}));
+  EXPECT_EQ(first[0].round, 1u);
+  EXPECT_EQ(first[1].round, 2u);
+
+  ledger.Send(d, "a", first[1], Range(0, 4), now);  // a little of round 2, then a is lost
+  EXPECT_EQ(d.WorkerLost("a"), LostHolding("a", {{1, first[0].batch}, {2, first[1].batch}}));
+  EXPECT_EQ(d.Progress("job")->batches_pending, 1u);
+
+  // b, one slot, finishes its batch: round 1's returned batch comes first, then round 2's
+  // returned one (what is left of it), then round 2's never-assigned last batch.
+  std::vector<Assignment> next;
+  for (const Assignment* held = &first[2]; next.size() < 3;) {
+    now += 1s;
+    ledger.Answer(d, *held, now);
+    const std::vector<Assignment> as = d.Assign(now);
+    ASSERT_EQ(as.size(), 1u);
+    next.push_back(as[0]);
+    held = &next.back();
+  }
+  EXPECT_EQ(next[0].round, 1u);
+  EXPECT_EQ(next[0].batch, first[0].batch);
+  EXPECT_EQ(next[0].epoch, 2u);
+  EXPECT_EQ(next[1].round, 2u);
+  EXPECT_EQ(next[1].batch, first[1].batch);
+  EXPECT_EQ(next[1].epoch, 2u);
+  EXPECT_EQ(next[1].items, Range(4, 16));
+  EXPECT_EQ(next[2].round, 2u);
+  EXPECT_EQ(next[2].epoch, 1u);
+  EXPECT_EQ(next[2].items, Range(32, 48));
+  ledger.Answer(d, next[2], now);
+  EXPECT_TRUE(d.RoundComplete("job"));
+  EXPECT_EQ(ledger.Counted("job", 1), 16u);
+  EXPECT_EQ(ledger.Counted("job", 2), 48u);
+  EXPECT_EQ(ledger.Completions("job", 1), 1);
+  EXPECT_EQ(ledger.Completions("job", 2), 1);
+}
+
+TEST(DispatcherTest, EarlierRoundsReturnedBatchGoesBeforeALaterRoundsNewOnes) {
+  DispatchConfig config;
+  config.worker_timeout = 600s;  // the deadline acts, not the lease
+  Dispatcher d(config);
+  const Time t0 = At(0s);
+  d.WorkerStatus("a", 2, t0);
+  d.AddRound("job", 1, 20, t0);  // 2 batches
+  d.AddRound("job", 2, 32, t0);  // 2 batches
+  const std::vector<Assignment> first = d.Assign(t0);
+  ASSERT_EQ(first.size(), 2u);
+  EXPECT_EQ(first[0].round, 1u);
+  EXPECT_EQ(first[1].round, 1u);
+  // Round 1's second batch is done; its first passes its deadline.
+  d.OnBatchResults("a", "job", 1, first[1].batch, 1, first[1].items, t0 + 1s);
+  const std::vector<Assignment> second = d.Assign(t0 + 1s);
+  ASSERT_EQ(second.size(), 1u);
+  EXPECT_EQ(second[0].round, 2u);  // round 1 has nothing pending: round 2 starts
+  EXPECT_EQ(d.Expire(first[0].deadline).size(), 1u);
+  const std::vector<Assignment> third = d.Assign(first[0].deadline);
+  ASSERT_EQ(third.size(), 1u);
+  EXPECT_EQ(third[0].round, 1u);  // before round 2's second, never-assigned batch
+  EXPECT_EQ(third[0].batch, first[0].batch);
+  EXPECT_EQ(third[0].epoch, 2u);
+}
+
+TEST(DispatcherTest, JobsTakeTurnsWhateverRoundsTheyHaveAhead) {
+  DispatchConfig config;
+  config.max_batches_per_worker = 100;
+  Dispatcher d(config);
+  const Time t0 = At(0s);
+  d.WorkerStatus("a", 100, t0);
+  d.AddRound("ahead", 1, 32, t0);  // 2 batches
+  d.AddRound("ahead", 2, 32, t0);  // 2 batches
+  d.AddRound("other", 1, 48, t0);  // 3 batches
+  std::vector<std::pair<JobId, RoundId>> order;
+  for (const Assignment& a : d.Assign(t0)) order.emplace_back(a.job, a.round);
+  const std::vector<std::pair<JobId, RoundId>> expected = {
+      {"ahead", 1}, {"other", 1}, {"ahead", 1}, {"other", 1}, {"ahead", 2}, {"other", 1}, {"ahead", 2}};
+  EXPECT_EQ(order, expected);
 }
 
 TEST(DispatcherTest, LostWorkerComesBackFreshAndGoneWorkerIsForgotten) {
@@ -596,6 +793,7 @@ struct SimWorker {
 struct RandomRun {
   std::vector<Assignment> assignments;
   std::vector<Event> events;
+  std::size_t rounds_ahead = 0;  ///< rounds added while the job had an open round
 };
 
 /// `steps` random events on a Dispatcher, then a quiet end in which every worker runs;
@@ -619,8 +817,9 @@ RandomRun RunRandom(std::uint32_t seed, int steps) {
   const std::vector<WorkerId> worker_ids = {"w0", "w1", "w2", "w3"};
   const std::vector<JobId> job_ids = {"j0", "j1", "j2"};
   std::map<WorkerId, SimWorker> workers;
-  std::map<JobId, RoundId> last_round;         // the round each job has now (0: none)
-  std::map<JobId, std::uint32_t> round_items;  // its item count
+  std::map<JobId, RoundId> last_round;   // the round each job added last (0: none)
+  std::map<JobId, RoundId> first_round;  // its first round since it was last cancelled
+  std::map<std::pair<JobId, RoundId>, std::uint32_t> round_items;  // their item counts
   Time now = At(0s);
 
   const auto answer = [&](SimWorker& w, const WorkerId& id) {
@@ -639,16 +838,18 @@ RandomRun RunRandom(std::uint32_t seed, int steps) {
     now += std::chrono::milliseconds(pick(1200));
     if (!quiet) {
       for (const JobId& job : job_ids) {
-        if (d.RoundComplete(job) || !d.Progress(job)) {
-          if (chance(0.2)) {
-            const std::uint32_t items = static_cast<std::uint32_t>(pick(40));
-            d.AddRound(job, ++last_round[job], items, now);
-            round_items[job] = items;
-            if (items == 0) {
-              EXPECT_TRUE(d.RoundComplete(job));
-            }
+        const std::optional<JobProgress> p = d.Progress(job);
+        // A new round when the job has none open, and now and then one ahead (up to 3 open).
+        if (!p || p->complete() ? chance(0.2) : p->open_rounds < 3 && chance(0.02)) {
+          const std::uint32_t items = static_cast<std::uint32_t>(pick(40));
+          if (!p) first_round[job] = last_round[job] + 1;
+          if (p && !p->complete()) ++run.rounds_ahead;
+          d.AddRound(job, ++last_round[job], items, now);
+          round_items[{job, last_round[job]}] = items;
+          if (items == 0 && (!p || p->complete())) {
+            EXPECT_TRUE(d.RoundComplete(job));
           }
-        } else if (chance(0.005)) {
+        } else if (p && !p->complete() && chance(0.005)) {
           EXPECT_TRUE(d.CancelJob(job));
         }
       }
@@ -717,8 +918,9 @@ RandomRun RunRandom(std::uint32_t seed, int steps) {
     for (const Assignment& a : assigned) {
       EXPECT_FALSE(a.items.empty());
       EXPECT_TRUE(std::is_sorted(a.items.begin(), a.items.end()));
-      EXPECT_LT(a.items.back(), round_items[a.job]);
-      EXPECT_EQ(a.round, last_round[a.job]);
+      EXPECT_GE(a.round, first_round[a.job]);
+      EXPECT_LE(a.round, last_round[a.job]);
+      EXPECT_LT(a.items.back(), (round_items[{a.job, a.round}]));
       SimWorker& w = workers[a.worker];
       if (w.state != SimWorker::State::kDown) w.received.push_back(a);  // a dead one never sees it
     }
@@ -744,8 +946,13 @@ RandomRun RunRandom(std::uint32_t seed, int steps) {
       EXPECT_LE(ledger.Completions(job, r), 1) << job << " round " << r << " completed twice";
     }
     if (const std::optional<JobProgress> p = d.Progress(job)) {
-      EXPECT_EQ(ledger.Counted(job, p->round), p->items);
-      EXPECT_EQ(ledger.Completions(job, p->round), p->items > 0 ? 1 : 0) << job;
+      EXPECT_EQ(p->round, last_round[job]);
+      EXPECT_EQ(p->open_rounds, 0u);
+      for (RoundId r = first_round[job]; r <= last_round[job]; ++r) {  // since its last cancel
+        const std::uint32_t items = round_items[{job, r}];
+        EXPECT_EQ(ledger.Counted(job, r), items) << job << " round " << r;
+        EXPECT_EQ(ledger.Completions(job, r), items > 0 ? 1 : 0) << job << " round " << r;
+      }
     }
   }
   EXPECT_TRUE(d.Outstanding().empty());
@@ -759,6 +966,7 @@ TEST(DispatcherTest, RandomEventsKeepTheInvariants) {
     EXPECT_TRUE(std::any_of(run.assignments.begin(), run.assignments.end(),
                             [](const Assignment& a) { return a.epoch > 1; }))
         << "seed " << seed << ": no reassignment happened; the test exercises too little";
+    EXPECT_GT(run.rounds_ahead, 10u) << "seed " << seed;
   }
 }
 
