@@ -191,6 +191,7 @@ Planning::Planning(const superquadric::DecompositionTree& tree, const PlannerCon
     for (int level = 1; level <= tree.levels(); ++level) specs_.push_back({level, tree.NodesOfLevel(level)});
   }
   prepared_.resize(specs_.size());
+  end_ = specs_.size();
   // Outside greedy every round runs (up to the budget), so those are made first: a round
   // over the cap is refused before anything is simulated. Greedy makes a round's only
   // when it comes to it (it may stop before).
@@ -222,33 +223,37 @@ void Planning::Prepare(std::size_t r) {
 }
 
 std::optional<Round> Planning::NextRound() {
-  if (in_progress_) math::Abort(__FILE__, __LINE__, "Planning::NextRound before the last round was completed");
-  if (done_) return std::nullopt;
-  if (!prepared_[next_]) Prepare(next_);
-  Round round = std::move(*prepared_[next_]);
-  prepared_[next_].reset();
+  if (!takes_ahead() && taken_ > next_) {
+    math::Abort(__FILE__, __LINE__, "Planning::NextRound in greedy mode before the last round was completed");
+  }
+  if (done_ || taken_ == end_) return std::nullopt;
+  if (!prepared_[taken_]) Prepare(taken_);
+  Round round = std::move(*prepared_[taken_]);
+  prepared_[taken_].reset();
   if (config_.max_simulations > 0) {
-    const std::size_t left = config_.max_simulations - stats_.simulated;
+    // Every candidate taken before is simulated (greedy: they were; otherwise: they will
+    // be, as no round taken can be cut off any more), so this is what the budget leaves.
+    const std::size_t left = config_.max_simulations - taken_candidates_;
     if (round.candidates.size() >= left) {
       stats_.budget_reached = round.candidates.size() > left;  // candidates of this round are skipped
-      budget_spent_ = true;
+      end_ = taken_ + 1;                                       // the budget ends with this round
       round.candidates.resize(left);
     }
   }
-  in_progress_ = true;
+  taken_candidates_ += round.candidates.size();
+  ++taken_;
   return round;
 }
 
 void Planning::CompleteRound(Round round, std::vector<sim::EvalResult> results, double seconds) {
-  if (!in_progress_ || round.index != static_cast<int>(next_)) {
+  if (next_ == taken_ || round.index != static_cast<int>(next_)) {
     throw std::invalid_argument("Planning::CompleteRound: round " + std::to_string(round.index + 1) +
-                                " is not the round in progress");
+                                " is not the earliest round in progress");
   }
   if (results.size() != round.candidates.size()) {
     throw std::invalid_argument("Planning::CompleteRound: " + std::to_string(results.size()) + " results for " +
                                 std::to_string(round.candidates.size()) + " candidates");
   }
-  in_progress_ = false;
   LevelStats level = std::move(round.level);
   evaluations_.reserve(evaluations_.size() + results.size());
   for (std::size_t i = 0; i < results.size(); ++i) {
@@ -265,10 +270,8 @@ void Planning::CompleteRound(Round round, std::vector<sim::EvalResult> results, 
   if (!stats_.budget_reached && config_.mode == Mode::kGreedy && stable && !last) {
     stats_.greedy_stopped = true;
     done_ = true;
-  } else if (budget_spent_) {
+  } else if (next_ == end_) {  // the last round, or the budget ended with this one
     stats_.budget_reached = stats_.budget_reached || !last;  // later rounds are skipped
-    done_ = true;
-  } else if (last) {
     done_ = true;
   }
 }

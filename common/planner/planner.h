@@ -237,6 +237,14 @@ sim::EvalResult EvaluateCandidate(const sim::SimModel& model, sim::SimData& data
 /// candidates (generate), takes its results (merge), and decides whether another round
 /// follows (greedy stop, budget). Single-threaded; the caller simulates a round's
 /// candidates however it likes and hands back their results in candidate order.
+///
+/// Rounds are taken (NextRound) and completed (CompleteRound) in planning order. In greedy
+/// mode one round is in progress at a time: whether another follows depends on its
+/// results. Outside greedy mode nothing depends on results (every round up to the budget
+/// runs), so rounds may be taken ahead: NextRound gives the next one while earlier ones
+/// are still in progress, and the distributed pipeline simulates them all at once. The
+/// plan is the same either way: the budget cut falls on the same candidates (it counts
+/// the candidates taken, which outside greedy mode are exactly those simulated before).
 class Planning {
  public:
   /// Validates config and tree as Plan does (same exceptions). Outside greedy mode every
@@ -250,14 +258,21 @@ class Planning {
   int planned_rounds() const { return static_cast<int>(specs_.size()); }
   /// No round is left: the plan is over.
   bool done() const { return done_; }
-  /// The next round, or nullopt when done(). Precondition: the round returned before has
-  /// been completed (CompleteRound); asking again aborts (our bug). Throws
+  /// Whether NextRound may be called while rounds are in progress: outside greedy mode.
+  bool takes_ahead() const { return config_.mode != Mode::kGreedy; }
+  /// The next round in planning order, or nullopt when no round is left to take: done(),
+  /// or (outside greedy mode) every round the plan runs is taken already, while some are
+  /// still in progress. Precondition in greedy mode: no round is in progress (the one
+  /// returned before has been completed); asking then aborts (our bug). Throws
   /// CandidateLimitError for a greedy round over config.max_candidates.
   std::optional<Round> NextRound();
-  /// Takes the results of `round` (the one NextRound returned), results[i] of
-  /// round.candidates[i]; tallies them (Tally), records `seconds` as the round's wall
-  /// time, and decides what follows. Throws std::invalid_argument when the round is not
-  /// the one in progress or the result count differs.
+  /// Rounds taken and not completed yet (at most 1 in greedy mode).
+  int rounds_in_progress() const { return static_cast<int>(taken_ - next_); }
+  /// Takes the results of `round`, the earliest round in progress (rounds complete in
+  /// the order NextRound gave them), results[i] of round.candidates[i]; tallies them
+  /// (Tally), records `seconds` as the round's wall time, and decides what follows.
+  /// Throws std::invalid_argument when the round is not the earliest in progress or the
+  /// result count differs.
   void CompleteRound(Round round, std::vector<sim::EvalResult> results, double seconds);
 
   /// The counters so far (PlanStats::distinct, distinct_stable, threads and seconds are
@@ -280,9 +295,10 @@ class Planning {
   hand::GraspSettings settings_;
   std::vector<Spec> specs_;
   std::vector<std::optional<Round>> prepared_;
-  std::size_t next_ = 0;
-  bool in_progress_ = false;
-  bool budget_spent_ = false;  // the budget ends with the round in progress
+  std::size_t next_ = 0;   // the next round to complete: the earliest in progress, if any
+  std::size_t taken_ = 0;  // rounds NextRound gave (those from next_ on are in progress)
+  std::size_t end_ = 0;    // rounds the plan runs at most: specs_.size(), or fewer once the budget is spent
+  std::size_t taken_candidates_ = 0;  // candidates of the rounds taken (under the budget: to simulate)
   bool done_ = false;
   PlanStats stats_;
   std::vector<Evaluation> evaluations_;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -427,23 +428,36 @@ TEST(PlannerTest, ResultIsTheSameWithOneAndTwoThreadsAndAcrossRuns) {
 
 // --- the stages ---------------------------------------------------------------------------
 
-// The stages as the distributed pipeline runs them: rounds from Planning, each round's
-// candidates simulated in a shuffled order on a SimData of its own (another worker), the
-// results put back in candidate order, the totals summed from the rounds' counters (what
-// the ranker receives), then RankAndCluster and AddVolumes.
+// The stages as the distributed pipeline runs them: rounds from Planning (outside greedy
+// mode all taken before the first is completed), each round's candidates simulated in a
+// shuffled order on a SimData of its own (another worker), the results put back in
+// candidate order, the totals summed from the rounds' counters (what the ranker
+// receives), then RankAndCluster and AddVolumes.
 PlanResult PlanByStages(const sim::SimModel& model, const superquadric::DecompositionTree& tree,
                         const PlannerConfig& config, std::uint32_t seed) {
   Planning planning(tree, config, model.hand().settings());
   sim::SimData data(model);
   std::mt19937 rng(seed);
-  while (std::optional<Round> round = planning.NextRound()) {
-    std::vector<std::size_t> order(round->candidates.size());
+  std::deque<Round> taken;
+  for (;;) {
+    if (taken.empty() || planning.takes_ahead()) {
+      if (std::optional<Round> round = planning.NextRound()) {
+        taken.push_back(std::move(*round));
+        continue;
+      }
+    }
+    if (taken.empty()) break;
+    EXPECT_EQ(planning.rounds_in_progress(), static_cast<int>(taken.size()));
+    Round round = std::move(taken.front());
+    taken.pop_front();
+    std::vector<std::size_t> order(round.candidates.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
     std::shuffle(order.begin(), order.end(), rng);
     std::vector<sim::EvalResult> results(order.size());
-    for (std::size_t i : order) results[i] = EvaluateCandidate(model, data, round->candidates[i], config);
-    planning.CompleteRound(std::move(*round), std::move(results), 0.0);
+    for (std::size_t i : order) results[i] = EvaluateCandidate(model, data, round.candidates[i], config);
+    planning.CompleteRound(std::move(round), std::move(results), 0.0);
   }
+  EXPECT_TRUE(planning.done());
   PlanStats stats = SumRounds(planning.stats().levels);
   stats.greedy_stopped = planning.stats().greedy_stopped;
   stats.budget_reached = planning.stats().budget_reached;
@@ -488,9 +502,9 @@ TEST(PlanningTest, StagesRunInAnyOrderGiveExactlyPlansResult) {
   }
 }
 
-TEST(PlanningTest, RoundsComeOneAtATimeAndMustBeCompletedAsGiven) {
+TEST(PlanningTest, GreedyRoundsComeOneAtATimeAndMustBeCompletedAsGiven) {
   const Scene& scene = GetScene("sphere");
-  const PlannerConfig c = TestConfig(Mode::kFull);
+  const PlannerConfig c = TestConfig(Mode::kGreedy);
   Planning planning(scene.tree, c, scene.model->hand().settings());
   EXPECT_EQ(planning.planned_rounds(), scene.tree.levels());
   std::optional<Round> first = planning.NextRound();
@@ -507,7 +521,9 @@ TEST(PlanningTest, RoundsComeOneAtATimeAndMustBeCompletedAsGiven) {
   other.index = 1;
   DTGRASP_EXPECT_THROWS_MESSAGE(
       planning.CompleteRound(std::move(other), std::vector<sim::EvalResult>(first->candidates.size()), 0.0),
-      std::invalid_argument, "round 2 is not the round in progress");
+      std::invalid_argument, "round 2 is not the earliest round in progress");
+  EXPECT_FALSE(planning.takes_ahead());
+  EXPECT_EQ(planning.rounds_in_progress(), 1);
   // Results of "missed" (default EvalResult) for every candidate: nothing stable, so the
   // next round follows; its candidates are on the level-2 nodes.
   const std::size_t count = first->candidates.size();
@@ -522,6 +538,38 @@ TEST(PlanningTest, RoundsComeOneAtATimeAndMustBeCompletedAsGiven) {
   EXPECT_EQ(second->index, 1);
   EXPECT_EQ(second->level.nodes, scene.tree.NodesOfLevel(2));
   for (const Candidate& cand : second->candidates) EXPECT_EQ(cand.level, 2);
+}
+
+TEST(PlanningTest, OutsideGreedyRoundsAreTakenAheadAndCompletedInPlanningOrder) {
+  const Scene& scene = GetScene("sphere");
+  PlannerConfig c = TestConfig(Mode::kFull);
+  const std::size_t level_1 =
+      Planning(scene.tree, c, scene.model->hand().settings()).NextRound()->candidates.size();
+  c.max_simulations = level_1 + 3;  // the budget ends in round 2
+  Planning planning(scene.tree, c, scene.model->hand().settings());
+  EXPECT_TRUE(planning.takes_ahead());
+  std::optional<Round> first = planning.NextRound();
+  std::optional<Round> second = planning.NextRound();  // round 1 still in progress
+  ASSERT_TRUE(first && second);
+  EXPECT_EQ(second->index, 1);
+  EXPECT_EQ(second->candidates.size(), 3u);  // what the budget leaves after round 1
+  EXPECT_TRUE(planning.stats().budget_reached);
+  EXPECT_FALSE(planning.NextRound());  // the budget ends with round 2: nothing more to take
+  EXPECT_EQ(planning.rounds_in_progress(), 2);
+  EXPECT_FALSE(planning.done());
+  // Round 2 cannot complete before round 1.
+  DTGRASP_EXPECT_THROWS_MESSAGE(planning.CompleteRound(*second, std::vector<sim::EvalResult>(3), 0.0),
+                                std::invalid_argument, "round 2 is not the earliest round in progress");
+  planning.CompleteRound(std::move(*first), std::vector<sim::EvalResult>(level_1), 1.0);
+  EXPECT_FALSE(planning.done());
+  EXPECT_EQ(planning.rounds_in_progress(), 1);
+  planning.CompleteRound(std::move(*second), std::vector<sim::EvalResult>(3), 2.0);
+  EXPECT_TRUE(planning.done());
+  EXPECT_EQ(planning.rounds_in_progress(), 0);
+  EXPECT_EQ(planning.stats().simulated, level_1 + 3);
+  EXPECT_EQ(planning.stats().levels.size(), 2u);
+  EXPECT_TRUE(planning.stats().budget_reached);
+  EXPECT_FALSE(planning.NextRound());
 }
 
 TEST(PlanningTest, SumRoundsAddsEveryCounterOfTheRounds) {
