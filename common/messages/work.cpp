@@ -149,6 +149,7 @@ PlanRoundsOut::PlanRoundsOut(const PlanRounds& r) {
   sample_.dispatched = static_cast<std::uint32_t>(r.current.dispatched);
   sample_.done = static_cast<std::uint32_t>(r.current.done);
   sample_.stamp_us = r.stamp_us;
+  sample_.generated_ahead = static_cast<std::uint32_t>(r.generated_ahead);
 }
 
 PlanRounds DecodePlanRounds(const dtgrasp_msg_PlanRounds& s) {
@@ -180,6 +181,7 @@ PlanRounds DecodePlanRounds(const dtgrasp_msg_PlanRounds& s) {
   r.budget_reached = s.budget_reached;
   r.current = {s.round, s.level, s.generated, s.dispatched, s.done};
   r.stamp_us = s.stamp_us;
+  r.generated_ahead = s.generated_ahead;
   return r;
 }
 

@@ -38,49 +38,50 @@ std::vector<std::string> Coordinator::Jobs() const {
 
 std::string Coordinator::Advance(const std::string& id, Job& job, dispatch::Time now) {
   for (;;) {
-    if (job.round) {
-      if (job.done < job.results.size()) return "";  // results still due
+    while (!job.rounds.empty() && job.rounds.begin()->second.complete()) {
+      Round& r = job.rounds.begin()->second;
       std::vector<sim::EvalResult> results;
-      results.reserve(job.results.size());
-      for (std::optional<sim::EvalResult>& r : job.results) results.push_back(std::move(*r));
-      const double seconds = std::chrono::duration<double>(now - job.started).count();
-      job.planning->CompleteRound(std::move(*job.round), std::move(results), seconds);
-      job.round.reset();
-      job.item_of.clear();
-      job.results.clear();
-      job.sent.clear();
-      job.dispatched = 0;
-      job.done = 0;
+      results.reserve(r.results.size());
+      for (std::optional<sim::EvalResult>& result : r.results) results.push_back(std::move(*result));
+      const double seconds = std::chrono::duration<double>(now - job.since).count();
+      job.planning->CompleteRound(std::move(r.round), std::move(results), seconds);
+      job.rounds.erase(job.rounds.begin());
+      job.since = now;
     }
     if (job.planning->done()) return "";
+    if (!job.rounds.empty() && !job.planning->takes_ahead()) return "";  // greedy: its results decide
+    std::optional<planner::Round> next;
     try {
-      job.round = job.planning->NextRound();
+      next = job.planning->NextRound();
     } catch (const planner::CandidateLimitError& e) {
       return e.what();
     }
-    const planner::Round& round = *job.round;
-    for (std::size_t i = 0; i < round.candidates.size(); ++i) job.item_of.emplace(round.candidates[i].id, i);
-    job.results.assign(round.candidates.size(), std::nullopt);
-    job.sent.assign(round.candidates.size(), false);
-    job.started = now;
-    dispatcher_.AddRound(id, static_cast<dispatch::RoundId>(round.index + 1),
-                         static_cast<std::uint32_t>(round.candidates.size()), now);
-    // A round of no candidates is complete at once: go on to the next.
+    if (!next) return "";  // every round is queued
+    const auto round_id = static_cast<dispatch::RoundId>(next->index + 1);
+    if (job.rounds.empty()) job.since = now;
+    Round& r = job.rounds[round_id];
+    r.round = std::move(*next);
+    const std::vector<planner::Candidate>& candidates = r.round.candidates;
+    for (std::size_t i = 0; i < candidates.size(); ++i) r.item_of.emplace(candidates[i].id, i);
+    r.results.assign(candidates.size(), std::nullopt);
+    r.sent.assign(candidates.size(), false);
+    dispatcher_.AddRound(id, round_id, static_cast<std::uint32_t>(candidates.size()), now);
+    // A round of no candidates has its results in at once: it completes in its turn.
   }
 }
 
 std::vector<WorkBatch> Coordinator::Assign(dispatch::Time now) {
   std::vector<WorkBatch> out;
   for (dispatch::Assignment& a : dispatcher_.Assign(now)) {
-    Job& job = *jobs_.at(a.job);
+    Round& r = jobs_.at(a.job)->rounds.at(a.round);
     WorkBatch batch;
-    batch.level = job.round->level.level;
+    batch.level = r.round.level.level;
     batch.candidates.reserve(a.items.size());
     for (dispatch::ItemIndex i : a.items) {
-      batch.candidates.push_back(job.round->candidates.at(i));
-      if (!job.sent[i]) {
-        job.sent[i] = true;
-        ++job.dispatched;
+      batch.candidates.push_back(r.round.candidates.at(i));
+      if (!r.sent[i]) {
+        r.sent[i] = true;
+        ++r.dispatched;
       }
     }
     batch.assignment = std::move(a);
@@ -98,45 +99,47 @@ ResultsOutcome Coordinator::OnResults(const dispatch::WorkerId& worker, const st
     if (out.problem.empty()) out.problem = problem;
   };
   const auto it = jobs_.find(id);
-  if (it == jobs_.end() || !it->second->round ||
-      static_cast<dispatch::RoundId>(it->second->round->index + 1) != round) {
+  if (it == jobs_.end() || it->second->rounds.count(round) == 0) {
     for (std::size_t i = 0; i < results.size(); ++i) {
-      reject(it == jobs_.end() ? "unknown job " + id : "job " + id + ": round " + std::to_string(round) +
-                                                           " is not the round in progress");
+      reject(it == jobs_.end()
+                 ? "unknown job " + id
+                 : "job " + id + ": round " + std::to_string(round) + " is not a round in progress");
     }
     return out;
   }
   Job& job = *it->second;
+  Round& r = job.rounds.at(round);
   for (const planner::Evaluation& e : results) {
-    const auto item = job.item_of.find(e.candidate.id);
-    if (item == job.item_of.end()) {
+    const auto item = r.item_of.find(e.candidate.id);
+    if (item == r.item_of.end()) {
       reject("job " + id + " round " + std::to_string(round) + " has no candidate " + e.candidate.id.ToString());
       continue;
     }
-    const dispatch::ResultOutcome r = dispatcher_.OnResult(
+    const dispatch::ResultOutcome o = dispatcher_.OnResult(
         worker, id, round, batch, epoch, static_cast<dispatch::ItemIndex>(item->second), now);
-    switch (r.status) {
+    switch (o.status) {
       case dispatch::ResultStatus::kNew:
         ++out.new_results;
-        job.results[item->second] = e.result;
-        ++job.done;
+        r.results[item->second] = e.result;
+        ++r.done;
         break;
       case dispatch::ResultStatus::kDuplicate:
         ++out.duplicates;
         break;
       default:
         reject("job " + id + " round " + std::to_string(round) + " batch " + std::to_string(batch) + ": " +
-               dispatch::ToString(r.status) + " for candidate " + e.candidate.id.ToString());
+               dispatch::ToString(o.status) + " for candidate " + e.candidate.id.ToString());
         break;
     }
   }
-  if (job.done == job.results.size()) {
-    out.round_complete = true;
+  if (out.new_results > 0 && r.complete()) {  // `r` may be gone after Advance
+    const std::size_t before = job.planning->stats().levels.size();
     out.failed = Advance(id, job, now);
     if (!out.failed.empty()) {
       CancelJob(id);
       return out;
     }
+    out.rounds_completed = job.planning->stats().levels.size() - before;
     out.job_complete = job.planning->done();
   }
   return out;
@@ -154,12 +157,16 @@ std::optional<PlanRounds> Coordinator::Report(const std::string& id) const {
   r.complete = job.planning->done();
   r.greedy_stopped = stats.greedy_stopped;
   r.budget_reached = stats.budget_reached;
-  if (job.round) {
-    r.current.round = job.round->index + 1;
-    r.current.level = job.round->level.level;
-    r.current.generated = job.results.size();
-    r.current.dispatched = job.dispatched;
-    r.current.done = job.done;
+  for (const auto& [round_id, round] : job.rounds) {
+    if (r.current.round != 0) {
+      r.generated_ahead += round.results.size();
+      continue;
+    }
+    r.current.round = static_cast<int>(round_id);
+    r.current.level = round.round.level.level;
+    r.current.generated = round.results.size();
+    r.current.dispatched = round.dispatched;
+    r.current.done = round.done;
   }
   return r;
 }

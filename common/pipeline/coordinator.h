@@ -6,10 +6,16 @@
 // they return.
 //
 // Rounds: a job's rounds are numbered 1, 2, ... in planning order (dispatch::RoundId =
-// planner::Round::index + 1); a round's items are its candidates in id order. A round
-// completes when every item has a result, whoever computed it; its results go to
-// Planning::CompleteRound in candidate order, so the job's plan is Plan's whatever the
-// workers did. A round with no candidates completes at once.
+// planner::Round::index + 1); a round's items are its candidates in id order. In greedy
+// mode a job has one round in progress at a time (the decision to go on needs its
+// results); in full and level=K modes every round is taken from the Planning and queued
+// at the start, so the workers go on with the next round while the last batches of the
+// previous one are still out, and no worker idles at a round's end. A round's results
+// are in when every item has one, whoever computed it; rounds go to
+// Planning::CompleteRound in planning order (a round whose results are in waits for the
+// earlier ones), with their results in candidate order, so the job's plan is Plan's
+// whatever the workers did and in whichever order results came. A round with no
+// candidates has its results in at once.
 //
 // Not thread-safe: one thread (the service's DDS loop) owns a Coordinator.
 
@@ -27,7 +33,7 @@
 
 namespace dtgrasp::pipeline {
 
-/// The round in progress of a PlanRounds.
+/// The earliest round in progress of a PlanRounds.
 struct RoundProgress {
   int round = 0;  ///< 0: none
   int level = 0;
@@ -46,7 +52,12 @@ struct PlanRounds {
   bool complete = false;   ///< no round follows: the ranker may rank once it has every result
   bool greedy_stopped = false;
   bool budget_reached = false;
+  /// The earliest round in progress (the next to complete; round 0 when none is).
   RoundProgress current;
+  /// Candidates of the rounds in progress after `current` (outside greedy mode they are
+  /// dispatched before it completes): the candidates generated so far are those of
+  /// `rounds`, current.generated and this.
+  std::size_t generated_ahead = 0;
   std::int64_t stamp_us = 0;  ///< set by the publisher
 };
 
@@ -65,8 +76,12 @@ struct ResultsOutcome {
   /// the one the round has at that place. `problem` says the first.
   std::size_t rejected = 0;
   std::string problem;
-  bool round_complete = false;  ///< a round completed (the next one, if any, is dispatched)
-  bool job_complete = false;    ///< the job's last round completed: Report(job).complete
+  /// Rounds these results completed, in planning order: the last ones of
+  /// Report(job)->rounds. 0 when their round is still missing results, or has them all
+  /// but waits for an earlier round; more than 1 when an earlier round's last results
+  /// let waiting rounds complete too. In greedy mode the next round is queued then.
+  std::size_t rounds_completed = 0;
+  bool job_complete = false;  ///< the job's last round completed: Report(job).complete
   /// The next round could not be made (planner::CandidateLimitError): the job failed with
   /// this message and is forgotten.
   std::string failed;
@@ -77,7 +92,8 @@ class Coordinator {
   /// Throws std::invalid_argument for a bad dispatch config.
   explicit Coordinator(const dispatch::DispatchConfig& config = {});
 
-  /// Starts planning `job`: makes its first round and queues it. Throws what
+  /// Starts planning `job`: makes its first round (outside greedy mode: all its rounds)
+  /// and queues it. Throws what
   /// planner::Planning throws (std::invalid_argument for a bad config or tree,
   /// planner::CandidateLimitError) and std::logic_error for a job already running;
   /// nothing is kept then.
@@ -105,8 +121,8 @@ class Coordinator {
 
   /// Results of one batch (network input: never throws for bad values). `results[i]` is
   /// the evaluation of a candidate the worker was given; each is matched to its round item
-  /// by candidate id. When the round completes, it goes to the job's Planning and the
-  /// next round is queued.
+  /// by candidate id. Rounds whose results are all in go to the job's Planning, in
+  /// planning order; in greedy mode the next round is queued then.
   ResultsOutcome OnResults(const dispatch::WorkerId& worker, const std::string& job, dispatch::RoundId round,
                            dispatch::BatchId batch, dispatch::Epoch epoch,
                            const std::vector<planner::Evaluation>& results, dispatch::Time now);
@@ -117,20 +133,27 @@ class Coordinator {
   const dispatch::Dispatcher& dispatcher() const { return dispatcher_; }
 
  private:
-  struct Job {
-    superquadric::DecompositionTree tree;
-    planner::PlannerConfig config;
-    std::unique_ptr<planner::Planning> planning;  // refers to tree and config: Job never moves
-    std::optional<planner::Round> round;          // in progress
+  struct Round {
+    planner::Round round;
     std::map<planner::CandidateId, std::size_t> item_of;
     std::vector<std::optional<sim::EvalResult>> results;
     std::vector<bool> sent;  // item handed to a worker at least once
     std::size_t dispatched = 0;
     std::size_t done = 0;
-    dispatch::Time started;
+    bool complete() const { return done == results.size(); }
   };
-  /// Completes rounds with every result in and queues the next non-empty one; returns a
-  /// failure message when a round cannot be made.
+  struct Job {
+    superquadric::DecompositionTree tree;
+    planner::PlannerConfig config;
+    std::unique_ptr<planner::Planning> planning;  // refers to tree and config: Job never moves
+    std::map<dispatch::RoundId, Round> rounds;    // in progress, in planning order
+    /// When the earliest round in progress began to count: when it was queued or, if later,
+    /// when the round before it completed (so the rounds' seconds add up to the job's).
+    dispatch::Time since;
+  };
+  /// Completes, in planning order, the rounds with every result in, and queues the
+  /// rounds that may be queued now (greedy: the next one when none is in progress;
+  /// otherwise all); returns a failure message when a round cannot be made.
   std::string Advance(const std::string& id, Job& job, dispatch::Time now);
 
   dispatch::Dispatcher dispatcher_;

@@ -6,8 +6,10 @@
 // and its tree are in. Workers pull: a worker's WorkerStatus (its slots) gives it credit,
 // and its batches go to its own partition (worker-<id>) once a reader there is matched.
 // A worker whose liveliness is lost, or that stays silent, or a batch past its deadline:
-// the batch goes to another worker. Results are counted once per candidate; when a round
-// completes, the greedy decision is taken and the next round dispatched. After each
+// the batch goes to another worker. Results are counted once per candidate. In greedy
+// mode, when a round completes the decision is taken and the next round dispatched; in
+// the other modes every round is dispatched at the start (one after the other: the
+// workers never wait for a round's last results), and rounds complete in planning order. After each
 // change the job's PlanRounds is published for the ranker and monitors. A cancel
 // (JobControl) or another service's FAILED stops the job; a replay (JobControl, from a
 // ranker that lost results) plans it again from its first round.
@@ -241,11 +243,14 @@ class Candidates {
           Fail(r.job_id, o.failed);
           continue;
         }
-        if (o.round_complete) {
+        if (o.rounds_completed > 0) {
           const auto report = coordinator_.Report(r.job_id);
-          const planner::LevelStats& l = report->rounds.back();
-          service::Log(kName, r.job_id, "level " + std::to_string(l.level) + " done: " + std::to_string(l.simulated) +
-                                            " simulated, " + std::to_string(l.stable) + " stable");
+          for (std::size_t k = report->rounds.size() - o.rounds_completed; k < report->rounds.size(); ++k) {
+            const planner::LevelStats& l = report->rounds[k];
+            service::Log(kName, r.job_id,
+                         "level " + std::to_string(l.level) + " done: " + std::to_string(l.simulated) +
+                             " simulated, " + std::to_string(l.stable) + " stable");
+          }
           PublishRounds(r.job_id);
           if (o.job_complete) Finished(r.job_id);
         } else if (Clock::now() - last_rounds_[r.job_id] > std::chrono::milliseconds(500)) {

@@ -213,7 +213,7 @@ class Ranker {
       s.candidates_generated += l.generated;
       s.levels.push_back({l.level, l.generated, l.simulated, l.stable, l.best_epsilon});
     }
-    s.candidates_generated += r.current.generated;
+    s.candidates_generated += r.current.generated + r.generated_ahead;
     s.candidates_simulated = progress.results;
     s.grasps_stable = progress.stable;
     s.best_quality = progress.best_epsilon;

@@ -385,6 +385,7 @@ TEST(WorkTest, AssignmentsWorkerStatusAndRoundsRoundTrip) {
   r.planned_rounds = 1;
   r.complete = true;
   r.current = {0, 0, 0, 0, 0};
+  r.generated_ahead = 7;
   const PlanRoundsOut rout(r);
   const PlanRounds rback = DecodePlanRounds(rout.sample());
   ASSERT_EQ(rback.rounds.size(), r.rounds.size());
@@ -404,6 +405,7 @@ TEST(WorkTest, AssignmentsWorkerStatusAndRoundsRoundTrip) {
   EXPECT_EQ(a.best_epsilon, b.best_epsilon);
   EXPECT_EQ(a.seconds, b.seconds);
   EXPECT_TRUE(rback.complete);
+  EXPECT_EQ(rback.generated_ahead, 7u);
 }
 
 TEST(ResultsTest, RealSimulationResultsRoundTripBitForBit) {

@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,16 @@ void ExpectSameGrasps(const planner::PlanResult& a, const planner::PlanResult& b
   EXPECT_EQ(a.stats.best_epsilon, b.stats.best_epsilon);
   EXPECT_EQ(a.stats.greedy_stopped, b.stats.greedy_stopped);
   EXPECT_EQ(a.stats.budget_reached, b.stats.budget_reached);
+}
+
+// What a worker sends back for a batch.
+std::vector<planner::Evaluation> Simulate(const Scene& scene, const planner::PlannerConfig& config,
+                                          sim::SimData& data, const WorkBatch& batch) {
+  std::vector<planner::Evaluation> results;
+  for (const planner::Candidate& c : batch.candidates) {
+    results.push_back({c, planner::EvaluateCandidate(*scene.model, data, c, config)});
+  }
+  return results;
 }
 
 // A worker process: holds the batches sent to it and answers one per step.
@@ -141,10 +152,7 @@ Distributed RunDistributed(const std::vector<JobUnderTest>& jobs, int workers,
       if (!w.data || w.data->model() != job.scene->model.get()) {
         w.data = std::make_unique<sim::SimData>(*job.scene->model);
       }
-      std::vector<planner::Evaluation> results;
-      for (const planner::Candidate& c : b.candidates) {
-        results.push_back({c, planner::EvaluateCandidate(*job.scene->model, *w.data, c, job.config)});
-      }
+      const std::vector<planner::Evaluation> results = Simulate(*job.scene, job.config, *w.data, b);
       const int copies = std::bernoulli_distribution(faults.duplicate)(rng) ? 2 : 1;
       for (int k = 0; k < copies; ++k) {
         const dispatch::Assignment& a = b.assignment;
@@ -216,6 +224,96 @@ TEST(PipelineTest, WorkersLostStalledDuplicatedAndLateGiveExactlyPlansResultForT
   EXPECT_TRUE(out.at("mug-budget").stats.budget_reached);
 }
 
+// Full mode queues every round at the start. The results come back last round first;
+// the rounds still complete in planning order, and the plan is Plan's.
+TEST(PipelineTest, FullModeResultsInReverseRoundOrderGivePlansResult) {
+  const Scene& scene = GetScene("sphere");
+  const planner::PlannerConfig config = Config(planner::Mode::kFull);
+  dispatch::DispatchConfig dc;
+  dc.batch_size = 8;
+  dc.max_batches_per_worker = 1000;
+  Coordinator coordinator(dc);
+  Collector collector;
+  const dispatch::Time now{};
+  collector.StartJob("j", config);
+  coordinator.StartJob("j", scene.tree, config, scene.model->hand().settings(), now);
+  coordinator.WorkerStatus("w", 1000, now);
+  const std::vector<WorkBatch> batches = coordinator.Assign(now);
+  const int planned = coordinator.Report("j")->planned_rounds;
+  ASSERT_GT(planned, 1);
+  std::size_t total = 0;
+  std::set<dispatch::RoundId> rounds;
+  for (const WorkBatch& b : batches) {
+    rounds.insert(b.assignment.round);
+    total += b.candidates.size();
+  }
+  EXPECT_EQ(rounds.size(), static_cast<std::size_t>(planned));  // every round at once
+  PlanRounds report = *coordinator.Report("j");
+  EXPECT_EQ(report.current.round, 1);
+  EXPECT_EQ(report.current.dispatched, report.current.generated);
+  EXPECT_EQ(report.current.generated + report.generated_ahead, total);
+
+  sim::SimData data(*scene.model);
+  for (std::size_t k = batches.size(); k-- > 0;) {
+    const WorkBatch& b = batches[k];
+    const std::vector<planner::Evaluation> results = Simulate(scene, config, data, b);
+    const dispatch::Assignment& a = b.assignment;
+    const ResultsOutcome r = coordinator.OnResults("w", "j", a.round, a.batch, a.epoch, results, now);
+    EXPECT_EQ(r.new_results, results.size());
+    collector.OnResults("j", static_cast<int>(a.round), results);
+    report = *coordinator.Report("j");
+    collector.OnReport(report);
+    if (k > 0) {  // round 1's first batch is the last to come: nothing completes before
+      EXPECT_EQ(r.rounds_completed, 0u) << k;
+      EXPECT_TRUE(report.rounds.empty());
+      EXPECT_EQ(report.current.round, 1);
+      EXPECT_FALSE(r.job_complete);
+    } else {
+      EXPECT_EQ(r.rounds_completed, static_cast<std::size_t>(planned));
+      EXPECT_TRUE(r.job_complete);
+      EXPECT_TRUE(report.complete);
+      EXPECT_EQ(report.current.round, 0);
+      EXPECT_EQ(report.generated_ahead, 0u);
+    }
+  }
+  ASSERT_TRUE(collector.Progress("j")->ready);
+  planner::PlanResult distributed = collector.Finish("j");
+  planner::AddVolumes(*scene.model, distributed, 1);
+  ExpectSameGrasps(planner::Plan(*scene.model, scene.tree, config), distributed);
+}
+
+// Greedy mode: the next round is queued only once the last one is complete.
+TEST(PipelineTest, GreedyModeQueuesOneRoundAtATime) {
+  const Scene& scene = GetScene("cylinder");
+  const superquadric::DecompositionTree tree = WithUpperLevelsMovedOff(scene.tree, 3);
+  const planner::PlannerConfig config = Config(planner::Mode::kGreedy);
+  dispatch::DispatchConfig dc;
+  dc.max_batches_per_worker = 1000;
+  Coordinator coordinator(dc);
+  const dispatch::Time now{};
+  coordinator.StartJob("g", tree, config, scene.model->hand().settings(), now);
+  coordinator.WorkerStatus("w", 1000, now);
+  sim::SimData data(*scene.model);
+  for (dispatch::RoundId round = 1;; ++round) {
+    SCOPED_TRACE("round " + std::to_string(round));
+    EXPECT_EQ(coordinator.dispatcher().Progress("g")->open_rounds, 1u);
+    EXPECT_EQ(coordinator.Report("g")->generated_ahead, 0u);
+    const std::vector<WorkBatch> batches = coordinator.Assign(now);
+    ASSERT_FALSE(batches.empty());
+    ResultsOutcome r;
+    for (const WorkBatch& b : batches) {
+      EXPECT_EQ(b.assignment.round, round);
+      r = coordinator.OnResults("w", "g", round, b.assignment.batch, b.assignment.epoch,
+                                Simulate(scene, config, data, b), now);
+    }
+    EXPECT_EQ(r.rounds_completed, 1u);
+    if (r.job_complete) break;
+    ASSERT_LT(round, 3u);
+  }
+  EXPECT_EQ(coordinator.Report("g")->rounds.size(), 3u);
+  EXPECT_TRUE(coordinator.Report("g")->greedy_stopped);
+}
+
 TEST(PipelineTest, ResultsForUnknownJobsRoundsAndCandidatesAreRejectedNotCounted) {
   const Scene& sphere = GetScene("sphere");
   Coordinator coordinator;
@@ -230,9 +328,12 @@ TEST(PipelineTest, ResultsForUnknownJobsRoundsAndCandidatesAreRejectedNotCounted
   ResultsOutcome r = coordinator.OnResults("w", "nope", a.round, a.batch, a.epoch, {e}, now);
   EXPECT_EQ(r.rejected, 1u);
   EXPECT_NE(r.problem.find("unknown job nope"), std::string::npos) << r.problem;
-  r = coordinator.OnResults("w", "s", a.round + 1, a.batch, a.epoch, {e}, now);
+  const auto beyond = static_cast<dispatch::RoundId>(coordinator.Report("s")->planned_rounds + 1);
+  r = coordinator.OnResults("w", "s", beyond, a.batch, a.epoch, {e}, now);
   EXPECT_EQ(r.rejected, 1u);
-  EXPECT_NE(r.problem.find("round 2 is not the round in progress"), std::string::npos) << r.problem;
+  EXPECT_NE(r.problem.find("round " + std::to_string(beyond) + " is not a round in progress"),
+            std::string::npos)
+      << r.problem;
   planner::Evaluation stranger = e;
   stranger.candidate.id.point = 1 << 20;
   r = coordinator.OnResults("w", "s", a.round, a.batch, a.epoch, {stranger}, now);
