@@ -146,27 +146,30 @@ std::size_t InsertPoints(octomap::OcTree& tree, const std::vector<Eigen::Vector3
 }
 
 std::size_t InsertOccupied(octomap::OcTree& tree, const octomap::OcTree& other) {
-  std::size_t marked = 0;
+  octomap::KeySet marked;
   for (auto it = other.begin_leafs(), end = other.end_leafs(); it != end; ++it) {
     if (!other.isNodeOccupied(*it)) continue;
-    const double h = 0.5 * it.getSize();
+    // The voxels of `tree` whose centre may lie in this leaf (its bounds and one voxel
+    // around: the iterator's coordinates are floats); each is in the leaf when `other`
+    // finds an occupied leaf at its centre (the same half-open cells as OctoMap's keys).
+    const double h = 0.5 * it.getSize() + tree.getResolution();
     const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
-    const long x0 = AxisKey(tree, c.x() - h + 1e-9), x1 = AxisKey(tree, c.x() + h - 1e-9);
-    const long y0 = AxisKey(tree, c.y() - h + 1e-9), y1 = AxisKey(tree, c.y() + h - 1e-9);
-    const long z0 = AxisKey(tree, c.z() - h + 1e-9), z1 = AxisKey(tree, c.z() + h - 1e-9);
+    const long x0 = AxisKey(tree, c.x() - h), x1 = AxisKey(tree, c.x() + h);
+    const long y0 = AxisKey(tree, c.y() - h), y1 = AxisKey(tree, c.y() + h);
+    const long z0 = AxisKey(tree, c.z() - h), z1 = AxisKey(tree, c.z() + h);
     for (long kx = x0; kx <= x1; ++kx) {
       for (long ky = y0; ky <= y1; ++ky) {
         for (long kz = z0; kz <= z1; ++kz) {
           const Eigen::Vector3d p(AxisCentre(tree, kx), AxisCentre(tree, ky), AxisCentre(tree, kz));
-          if (((p - c).cwiseAbs().array() >= h).any()) continue;  // its centre is outside the leaf
-          Occupy(tree, KeyOf(tree, p));
-          ++marked;
+          const octomap::OcTreeNode* n = other.search(p.x(), p.y(), p.z());
+          if (n != nullptr && other.isNodeOccupied(n)) marked.insert(KeyOf(tree, p));
         }
       }
     }
   }
+  for (const octomap::OcTreeKey& k : marked) Occupy(tree, k);
   tree.updateInnerOccupancy();
-  return marked;
+  return marked.size();
 }
 
 std::size_t CropObject(octomap::OcTree& tree, const geometry::TriangleMesh& mesh, const Eigen::Isometry3d& X_WO,

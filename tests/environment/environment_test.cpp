@@ -189,10 +189,23 @@ TEST(InsertOccupied, ExpandsPrunedLeaves) {
   octomap::OcTree copy(0.005);
   EXPECT_EQ(InsertOccupied(copy, *pruned), OccupiedVoxels(*pruned));
   EXPECT_EQ(OccupiedCells(copy), OccupiedCells(*pruned));
-  // Into a coarser tree: every 1 cm voxel whose centre the table covers.
+  // Into a coarser tree: exactly the 1 cm voxels whose centre the table's voxels cover.
   octomap::OcTree coarse(0.01);
   InsertOccupied(coarse, *pruned);
-  EXPECT_EQ(OccupiedVoxels(coarse), 16u * 16u * 4u);
+  std::size_t covered = 0;
+  for (int i = -12; i < 12; ++i)
+    for (int j = -12; j < 12; ++j)
+      for (int k = -8; k < 4; ++k) {
+        const double x = (i + 0.5) * 0.01, y = (j + 0.5) * 0.01, z = (k + 0.5) * 0.01;
+        const octomap::OcTreeNode* from = pruned->search(x, y, z);
+        const octomap::OcTreeNode* to = coarse.search(x, y, z);
+        const bool in_from = from != nullptr && pruned->isNodeOccupied(from);
+        const bool in_to = to != nullptr && coarse.isNodeOccupied(to);
+        EXPECT_EQ(in_from, in_to) << x << " " << y << " " << z;
+        covered += in_from ? 1 : 0;
+      }
+  EXPECT_EQ(OccupiedVoxels(coarse), covered);
+  EXPECT_GE(covered, 16u * 16u * 4u);
 }
 
 TEST(CropObject, ClearsTheObjectFromAScanAndKeepsTheRest) {
