@@ -120,7 +120,7 @@ TEST(PlanFromProtoTest, AMalformedOrOlderArchiveIsRefusedNamingTheField) {
   plan = OneGrasp();
   plan.mutable_grasps(0)->mutable_result()->set_status("flew away");
   DTGRASP_EXPECT_THROWS_MESSAGE(FromProto(plan), std::invalid_argument,
-                                "grasps[0].result.status = 'flew away' is not one of the 3");
+                                "grasps[0].result.status = 'flew away' is not one of the 4");
   plan = OneGrasp();
   plan.mutable_grasps(0)->mutable_result()->mutable_fingers(0)->set_stop("stuck");
   DTGRASP_EXPECT_THROWS_MESSAGE(FromProto(plan), std::invalid_argument,
