@@ -10,6 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "commands.h"
@@ -44,6 +46,19 @@ std::vector<double> Numbers(const std::string& text, const std::string& option) 
 void Arity(const std::vector<double>& v, std::size_t lo, std::size_t hi, const std::string& option,
            const std::string& form) {
   if (v.size() < lo || v.size() > hi) throw std::invalid_argument(option + " takes " + form);
+}
+
+// MESH@x,y,z[,qw,qx,qy,qz] (--add, --crop): the file and its pose (identity rotation when
+// only x,y,z are given). Without '@', the pose is the identity when `pose_optional`; else
+// an error in `form`. Errors name `label`.
+std::pair<std::string, Eigen::Isometry3d> MeshAt(const std::string& spec, const std::string& label,
+                                                 bool pose_optional, const std::string& form) {
+  const auto at = spec.rfind('@');
+  if (at == 0 || (at == std::string::npos && !pose_optional)) throw std::invalid_argument(form + spec);
+  if (at == std::string::npos) return {spec, Eigen::Isometry3d::Identity()};
+  std::vector<double> pose = Numbers(spec.substr(at + 1), label);
+  if (pose.size() == 3) pose.insert(pose.end(), {1.0, 0.0, 0.0, 0.0});
+  return {spec.substr(0, at), PoseFromList(pose, label)};
 }
 
 }  // namespace
@@ -113,14 +128,9 @@ void RegisterMakeScene(CLI::App& app) {
     geometry::LoadOptions load;
     load.unit = geometry::ParseLengthUnit(opts->units);
     for (const std::string& a : opts->add) {
-      const auto at = a.rfind('@');
-      if (at == std::string::npos || at == 0) throw std::invalid_argument("--add takes MESH@x,y,z[,qw,qx,qy,qz]: " + a);
-      std::vector<double> pose = Numbers(a.substr(at + 1), "--add " + a);
-      if (pose.size() == 3) pose.insert(pose.end(), {1.0, 0.0, 0.0, 0.0});
       environment::PlacedMesh m;
-      m.name = a.substr(0, at);
+      std::tie(m.name, m.X_WM) = MeshAt(a, "--add " + a, false, "--add takes MESH@x,y,z[,qw,qx,qy,qz]: ");
       m.mesh = geometry::LoadMesh(m.name, load).mesh;
-      m.X_WM = PoseFromList(pose, "--add " + a);
       scene.clutter.push_back(std::move(m));
     }
     if (!scene.table && !scene.bin && scene.clutter.empty() && opts->scan.empty()) {
@@ -141,14 +151,7 @@ void RegisterMakeScene(CLI::App& app) {
       std::cout << "inserted " << points.size() << " scan points" << (sensor ? " by ray casting" : "") << "\n";
     }
     if (!opts->crop.empty()) {
-      const auto at = opts->crop.rfind('@');
-      const std::string file = opts->crop.substr(0, at);
-      Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
-      if (at != std::string::npos) {
-        std::vector<double> pose = Numbers(opts->crop.substr(at + 1), "--crop");
-        if (pose.size() == 3) pose.insert(pose.end(), {1.0, 0.0, 0.0, 0.0});
-        X_WO = PoseFromList(pose, "--crop");
-      }
+      const auto [file, X_WO] = MeshAt(opts->crop, "--crop", true, "--crop takes MESH[@x,y,z[,qw,qx,qy,qz]]: ");
       const std::size_t cleared =
           environment::CropObject(*tree, geometry::LoadMesh(file, load).mesh, X_WO, opts->resolution);
       std::cout << "cropped " << file << ": " << cleared << " voxels cleared\n";
