@@ -1,9 +1,13 @@
-// culling_bench: what culling costs next to what it saves. For procedural objects standing
-// on a table (the table's top at the object's lowest point) and in an open bin (walls
-// higher than half the object), the planner's candidates on every node of the object's
-// decomposition tree are culled (Culler::Check), and a sample of them simulated
-// (planner::EvaluateCandidate, no obstacles): the time per candidate of each, their
-// ratio, and the fraction culled by reason.
+// culling_bench: what culling costs next to what it saves, and what the obstacles cost
+// the simulation. For procedural objects standing on a table (the table's top at the
+// object's lowest point) and in an open bin (walls higher than half the object), the
+// planner's candidates on every node of the object's decomposition tree are culled
+// (Culler::Check), and a sample of them simulated (planner::EvaluateCandidate, no
+// obstacles): the time per candidate of each, their ratio, and the fraction culled by
+// reason. Then the candidates culling keeps (a sample) are simulated twice, side by side
+// in one run: without obstacles and with the scene's (planner::UseEnvironment: the hand
+// stops at them) — the time per simulation of each and their ratio, and how many of
+// those simulations the obstacles changed (the approach or a finger stopped at one).
 //
 // Usage: culling_bench [--quick]   (--quick: the mug only, 100 simulations)
 
@@ -59,8 +63,9 @@ int main(int argc, char** argv) {
   const planner::PlannerConfig config;
   std::printf("culling vs simulation per candidate (Barrett, spacing %.4f m, voxels 5 mm, clearance 0)\n",
               config.candidates.spacing);
-  std::printf("%-10s %-6s %10s %9s %9s %10s %10s %8s\n", "object", "scene", "candidates", "start_bl", "appr_bl",
-              "cull_us", "sim_us", "sim/cull");
+  std::printf("%-10s %-6s %10s %9s %9s %10s %10s %8s %6s %10s %10s %9s %8s\n", "object", "scene", "candidates",
+              "start_bl", "appr_bl", "cull_us", "sim_us", "sim/cull", "kept", "plain_us", "obst_us", "obst/pl",
+              "stopped");
   for (const std::string& name : names) {
     const geometry::TriangleMesh mesh = objects::MakeObject(name);
     const superquadric::DecompositionTree tree = superquadric::DecomposeMesh(mesh, config.decomposition);
@@ -93,11 +98,39 @@ int main(int argc, char** argv) {
     for (const auto& [label, scene] : {std::pair<const char*, const environment::Scene*>{"table", &table},
                                        std::pair<const char*, const environment::Scene*>{"bin", &bin}}) {
       const std::shared_ptr<const octomap::OcTree> occupied = environment::MakeScene(*scene, 0.005);
-      const environment::Culler culler(occupied, Eigen::Isometry3d::Identity(), *hand);
-      const Row row = Cull(culler, candidates);
-      std::printf("%-10s %-6s %10zu %8.1f%% %8.1f%% %10.1f %10.1f %8.1f\n", name.c_str(), label, row.candidates,
-                  100.0 * row.start / row.candidates, 100.0 * row.approach / row.candidates, row.cull_us, sim_us,
-                  sim_us / row.cull_us);
+      planner::PlannerConfig with = config;
+      planner::UseEnvironment(with, occupied, Eigen::Isometry3d::Identity(), 0.0, model);
+      const Row row = Cull(*with.culler, candidates);
+      // The kept candidates (a sample), simulated without and with the obstacles, in
+      // alternating blocks of 10 so that the machine's drift falls on both alike.
+      std::vector<const planner::Candidate*> kept;
+      for (const planner::Candidate& c : candidates) {
+        if (planner::CullCandidate(*with.culler, c) == environment::Blocked::kNone) kept.push_back(&c);
+      }
+      const std::size_t kept_stride = std::max<std::size_t>(1, kept.size() / sims);
+      std::vector<const planner::Candidate*> sample;
+      for (std::size_t i = 0; i < kept.size(); i += kept_stride) sample.push_back(kept[i]);
+      double plain_s = 0.0, obst_s = 0.0;
+      std::size_t stopped = 0;
+      for (std::size_t i = 0; i < sample.size(); i += 10) {
+        const std::size_t end = std::min(sample.size(), i + 10);
+        auto t = Clock::now();
+        for (std::size_t k = i; k < end; ++k) planner::EvaluateCandidate(model, data, *sample[k], config);
+        plain_s += Seconds(t);
+        t = Clock::now();
+        for (std::size_t k = i; k < end; ++k) {
+          const sim::EvalResult r = planner::EvaluateCandidate(model, data, *sample[k], with);
+          bool at_obstacle = r.approach_stopped || r.start_blocked;
+          for (const sim::FingerOutcome& f : r.fingers) at_obstacle = at_obstacle || f.touched_obstacle;
+          stopped += at_obstacle ? 1 : 0;
+        }
+        obst_s += Seconds(t);
+      }
+      const double n = static_cast<double>(std::max<std::size_t>(1, sample.size()));
+      std::printf("%-10s %-6s %10zu %8.1f%% %8.1f%% %10.1f %10.1f %8.1f %6zu %10.1f %10.1f %9.2f %7.0f%%\n", name.c_str(),
+                  label, row.candidates, 100.0 * row.start / row.candidates, 100.0 * row.approach / row.candidates,
+                  row.cull_us, sim_us, sim_us / row.cull_us, sample.size(), 1e6 * plain_s / n, 1e6 * obst_s / n,
+                  obst_s / std::max(1e-12, plain_s), 100.0 * static_cast<double>(stopped) / n);
     }
   }
   return 0;

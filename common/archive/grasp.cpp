@@ -51,7 +51,10 @@ GraspResult ToProto(const sim::SimModel& model, const sim::EvalRequest& request,
     pf->set_value(f.value);
     pf->set_broke_away(f.broke_away);
     pf->set_touched_object(f.touched_object);
+    pf->set_touched_obstacle(f.touched_obstacle);
   }
+  out.set_start_blocked(result.start_blocked);
+  out.set_approach_stopped(result.approach_stopped);
   out.set_epsilon(result.epsilon);
   out.set_has_volume(result.volume.has_value());
   out.set_volume(result.volume.value_or(0.0));
@@ -79,8 +82,11 @@ sim::EvalResult FromProto(const GraspResult& g, const std::string& where) {
     const FingerOutcome& f = g.fingers(i);
     const std::string field = where + ".fingers[" + std::to_string(i) + "]";
     r.fingers.push_back({ParseEnum<sim::FingerStop>(f.stop(), 3, field + ".stop"),
-                         Finite(f.value(), field + ".value"), f.broke_away(), f.touched_object()});
+                         Finite(f.value(), field + ".value"), f.broke_away(), f.touched_object(),
+                         f.touched_obstacle()});
   }
+  r.start_blocked = g.start_blocked();
+  r.approach_stopped = g.approach_stopped();
   for (int i = 0; i < g.contacts_size(); ++i) {
     const Contact& c = g.contacts(i);
     const std::string field = where + ".contacts[" + std::to_string(i) + "]";

@@ -11,5 +11,5 @@ add_library(dtgrasp_environment
 add_library(dtgrasp::environment ALIAS dtgrasp_environment)
 target_include_directories(dtgrasp_environment PUBLIC ${PROJECT_SOURCE_DIR}/common ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(dtgrasp_environment
-  PUBLIC dtgrasp::geometry dtgrasp::hand octomap octomath Eigen3::Eigen
+  PUBLIC dtgrasp::geometry dtgrasp::hand dtgrasp::sim octomap octomath Eigen3::Eigen
   PRIVATE dtgrasp::objects)

@@ -18,38 +18,6 @@ const char* ToString(Blocked b) {
   return "?";
 }
 
-bool SweptBoxMeetsCube(const OrientedBox& box, const Eigen::Vector3d& sweep, const Eigen::Vector3d& cube,
-                       double half_side) {
-  // Candidate separating axes of two convex polyhedra: the face normals of each and the
-  // cross products of their edge directions. The swept box's edges: the box's three
-  // axes and the sweep; its faces: the box's and cross(sweep, axis). The cube's: x, y, z.
-  Eigen::Vector3d axes[3 + 3 + 4 * 3 + 3];
-  int n = 0;
-  const Eigen::Vector3d e[4] = {box.R.col(0), box.R.col(1), box.R.col(2), sweep};
-  for (int i = 0; i < 3; ++i) axes[n++] = Eigen::Vector3d::Unit(i);
-  for (int i = 0; i < 3; ++i) axes[n++] = e[i];
-  for (int i = 0; i < 4; ++i) {
-    for (int j = 0; j < 3; ++j) axes[n++] = e[i].cross(Eigen::Vector3d::Unit(j));
-  }
-  for (int i = 0; i < 3; ++i) axes[n++] = sweep.cross(e[i]);
-  const Eigen::Vector3d d = cube - box.centre;
-  for (int k = 0; k < n; ++k) {
-    const Eigen::Vector3d& a = axes[k];
-    const double norm = a.norm();
-    if (norm < 1e-12) continue;  // parallel edges: no axis
-    // The box's projection radius, its swept interval [min(0, s), max(0, s)] around the
-    // centre, the cube's radius; all on the unnormalised axis (same scale).
-    const double r_box = box.half.x() * std::abs(e[0].dot(a)) + box.half.y() * std::abs(e[1].dot(a)) +
-                         box.half.z() * std::abs(e[2].dot(a));
-    const double r_cube = half_side * (std::abs(a.x()) + std::abs(a.y()) + std::abs(a.z()));
-    const double s = sweep.dot(a), c = d.dot(a);
-    const double lo = std::min(0.0, s) - r_box, hi = std::max(0.0, s) + r_box;
-    // Separated (or only touching) on this axis.
-    if (c - r_cube >= hi || c + r_cube <= lo) return false;
-  }
-  return true;
-}
-
 Culler::Culler(std::shared_ptr<const octomap::OcTree> occupied, const Eigen::Isometry3d& X_WO,
                const hand::HandModel& hand, double clearance)
     : occupied_(std::move(occupied)), X_WO_(X_WO), hand_(hand), clearance_(clearance) {
@@ -71,17 +39,7 @@ std::vector<OrientedBox> Culler::Boxes(const Eigen::Isometry3d& X_OH, const std:
       OrientedBox b;
       b.centre = X_WG.translation();
       b.R = X_WG.linear();
-      switch (shape.type) {
-        case hand::ShapeType::kBox:
-          b.half = 0.5 * shape.size;
-          break;
-        case hand::ShapeType::kCylinder:
-          b.half = Eigen::Vector3d(shape.radius, shape.radius, 0.5 * shape.length);
-          break;
-        case hand::ShapeType::kSphere:
-          b.half = Eigen::Vector3d::Constant(shape.radius);
-          break;
-      }
+      b.half = shape.BoundingHalfExtents();
       b.half.array() += clearance_;
       boxes.push_back(b);
     }
@@ -124,6 +82,25 @@ Blocked Culler::Check(const Eigen::Isometry3d& X_OH, const std::vector<double>& 
 Blocked Culler::CheckPreshape(const Eigen::Isometry3d& X_OH, double spread, const Eigen::Vector3d& approach_O,
                               double travel) const {
   return Check(X_OH, hand_.MakeState(spread).joint_values, approach_O, travel);
+}
+
+std::shared_ptr<const sim::Obstacles> SimulationObstacles(const octomap::OcTree& occupied, const Eigen::Isometry3d& X_WO,
+                                                          double margin, const Eigen::AlignedBox3d& region_O) {
+  if (!X_WO.matrix().allFinite()) throw std::invalid_argument("SimulationObstacles: the object's pose X_WO is not finite");
+  if (region_O.isEmpty() || !region_O.min().allFinite() || !region_O.max().allFinite()) {
+    throw std::invalid_argument("SimulationObstacles: the region is empty or not finite");
+  }
+  Eigen::AlignedBox3d region_W;
+  for (int k = 0; k < 8; ++k) region_W.extend(X_WO * region_O.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k)));
+  std::vector<sim::Obstacles::Cube> cubes;
+  const auto point = [](const Eigen::Vector3d& p) {
+    return octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+  };
+  for (auto it = occupied.begin_leafs_bbx(point(region_W.min()), point(region_W.max())), end = occupied.end_leafs_bbx();
+       it != end; ++it) {
+    if (occupied.isNodeOccupied(*it)) cubes.push_back({Eigen::Vector3d(it.getX(), it.getY(), it.getZ()), 0.5 * it.getSize()});
+  }
+  return std::make_shared<const sim::Obstacles>(std::move(cubes), X_WO, margin, region_W);
 }
 
 }  // namespace dtgrasp::environment

@@ -4,10 +4,10 @@
 // hand's collision shapes as oriented boxes, tested exactly (separating axes) against the
 // occupied leaves of the octree in their bounding box.
 //
-// Shapes: a box is itself; a cylinder its bounding box (2r × 2r × length); a sphere its
-// bounding cube. Each is grown by the clearance on every side. Voxels are the octree's
-// occupied leaves (cubes; a pruned leaf is one larger cube). A hand shape that only
-// touches a voxel (zero overlap) is not blocked.
+// Shapes: their bounding boxes (hand::Shape::BoundingHalfExtents), each grown by the
+// clearance on every side. Voxels are the octree's occupied leaves (cubes; a pruned leaf
+// is one larger cube). A hand shape that only touches a voxel (zero overlap) is not
+// blocked.
 
 #include <memory>
 #include <vector>
@@ -17,6 +17,7 @@
 #include <octomap/OcTree.h>
 
 #include "hand/hand_model.h"
+#include "sim/obstacles.h"
 
 namespace dtgrasp::environment {
 
@@ -28,18 +29,10 @@ enum class Blocked {
 
 const char* ToString(Blocked b);  ///< "clear", "start_blocked", "approach_blocked"
 
-/// An oriented box in W: centre, axes (columns of R_WB), half extents.
-struct OrientedBox {
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d half = Eigen::Vector3d::Zero();
-};
-
-/// Whether `box` moved by t·sweep for some t in [0, 1] overlaps the axis-aligned cube of
-/// side 2·half_side centred at `cube` (separating axes of the swept box — a convex
-/// polyhedron — and the cube; exact). sweep = 0 tests the box where it is.
-bool SweptBoxMeetsCube(const OrientedBox& box, const Eigen::Vector3d& sweep, const Eigen::Vector3d& cube,
-                       double half_side);
+// The swept-box test is the simulation's (sim/obstacles.h), so that culling and the
+// simulation's obstacles agree on what is blocked.
+using sim::OrientedBox;
+using sim::SweptBoxMeetsCube;
 
 class Culler {
  public:
@@ -74,5 +67,13 @@ class Culler {
   const hand::HandModel& hand_;
   double clearance_;
 };
+
+/// The simulation's obstacles (sim::EvalRequest::obstacles): the occupied leaves of
+/// `occupied` (in W) that meet the box region_O around the object (in O, at pose X_WO),
+/// as cubes, the hand grown by `margin` (m, [0, 0.05]; the culler's clearance). Their
+/// region is region_O's bounds in W. Throws std::invalid_argument for a non-finite pose,
+/// a margin out of range or an empty region.
+std::shared_ptr<const sim::Obstacles> SimulationObstacles(const octomap::OcTree& occupied, const Eigen::Isometry3d& X_WO,
+                                                          double margin, const Eigen::AlignedBox3d& region_O);
 
 }  // namespace dtgrasp::environment

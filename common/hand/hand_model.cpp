@@ -29,6 +29,18 @@ double Shape::Thickness() const {
   return 0.0;
 }
 
+Eigen::Vector3d Shape::BoundingHalfExtents() const {
+  switch (type) {
+    case ShapeType::kBox:
+      return 0.5 * size;
+    case ShapeType::kCylinder:
+      return Eigen::Vector3d(radius, radius, 0.5 * length);
+    case ShapeType::kSphere:
+      return Eigen::Vector3d::Constant(radius);
+  }
+  return Eigen::Vector3d::Zero();
+}
+
 int HandModel::FindLink(std::string_view name) const {
   for (std::size_t i = 0; i < links_.size(); ++i)
     if (links_[i].name == name) return static_cast<int>(i);

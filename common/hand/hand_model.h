@@ -36,6 +36,9 @@ struct Shape {
 
   /// Smallest full extent (box: smallest edge; cylinder: min(2r, length); sphere: 2r), m.
   double Thickness() const;
+  /// Half edge lengths, in G, of the box that bounds the shape: a box's own; a
+  /// cylinder's (r, r, length / 2); a sphere's (r, r, r). Obstacle tests use it.
+  Eigen::Vector3d BoundingHalfExtents() const;
 };
 
 struct Link {

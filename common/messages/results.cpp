@@ -14,7 +14,8 @@ using transport::SetString;
 
 EvalResultOut::EvalResultOut(const sim::EvalResult& r) : joint_values_(r.joint_values) {
   for (const sim::FingerOutcome& f : r.fingers) {
-    fingers_.push_back({static_cast<dtgrasp_msg_FingerStop>(f.stop), f.value, f.broke_away, f.touched_object});
+    fingers_.push_back(
+        {static_cast<dtgrasp_msg_FingerStop>(f.stop), f.value, f.broke_away, f.touched_object, f.touched_obstacle});
   }
   contacts_.resize(r.contacts.size());
   for (std::size_t i = 0; i < r.contacts.size(); ++i) {
@@ -45,6 +46,8 @@ EvalResultOut::EvalResultOut(const sim::EvalResult& r) : joint_values_(r.joint_v
   sample_.steps.close = static_cast<std::uint32_t>(r.steps.close);
   sample_.steps.close_bisection = static_cast<std::uint32_t>(r.steps.close_bisection);
   sample_.steps.collision_queries = static_cast<std::uint64_t>(r.steps.collision_queries);
+  sample_.start_blocked = r.start_blocked;
+  sample_.approach_stopped = r.approach_stopped;
 }
 
 sim::EvalResult Decode(const dtgrasp_msg_EvalResult& s, const std::string& where) {
@@ -59,7 +62,7 @@ sim::EvalResult Decode(const dtgrasp_msg_EvalResult& s, const std::string& where
     const dtgrasp_msg_FingerOutcome& f = s.fingers._buffer[i];
     const std::string field = At(where + ".fingers", i);
     r.fingers.push_back({internal::Enum<sim::FingerStop>(f.stop, 3, field + ".stop"),
-                         Finite(f.value, field + ".value"), f.broke_away, f.touched_object});
+                         Finite(f.value, field + ".value"), f.broke_away, f.touched_object, f.touched_obstacle});
   }
   for (std::uint32_t i = 0; i < s.contacts._length; ++i) {
     const dtgrasp_msg_Contact& c = s.contacts._buffer[i];
@@ -89,6 +92,8 @@ sim::EvalResult Decode(const dtgrasp_msg_EvalResult& s, const std::string& where
   r.steps.close = static_cast<int>(s.steps.close);
   r.steps.close_bisection = static_cast<int>(s.steps.close_bisection);
   r.steps.collision_queries = static_cast<long>(s.steps.collision_queries);
+  r.start_blocked = s.start_blocked;
+  r.approach_stopped = s.approach_stopped;
   return r;
 }
 

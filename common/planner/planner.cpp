@@ -181,14 +181,37 @@ std::vector<std::size_t> Rank(const std::vector<Evaluation>& evaluations) {
   return ranking;
 }
 
+Eigen::AlignedBox3d SimulationRegion(const sim::SimModel& model, const PlannerConfig& config) {
+  const hand::HandModel& hand = model.hand();
+  const Eigen::AlignedBox3d bounds = model.mesh().Bounds();
+  const double hand_size = hand::HandBounds(hand, hand.MakeState(hand.settings().spread_preset).joint_values)
+                               .diagonal()
+                               .norm();
+  const double travel = config.simulation.max_travel.value_or(hand.settings().max_travel);
+  const double grow = hand_size + config.candidates.standoff + travel + bounds.diagonal().norm();
+  return Eigen::AlignedBox3d(bounds.min().array() - grow, bounds.max().array() + grow);
+}
+
+void UseEnvironment(PlannerConfig& config, std::shared_ptr<const octomap::OcTree> occupied,
+                    const Eigen::Isometry3d& X_WO, double clearance, const sim::SimModel& model) {
+  auto culler = std::make_shared<const environment::Culler>(occupied, X_WO, model.hand(), clearance);
+  config.simulation.obstacles =
+      environment::SimulationObstacles(*occupied, X_WO, clearance, SimulationRegion(model, config));
+  config.culler = std::move(culler);
+}
+
 sim::EvalResult EvaluateCandidate(const sim::SimModel& model, sim::SimData& data, const Candidate& candidate,
                                   const PlannerConfig& config) {
   sim::EvalResult r = sim::Evaluate(model, data, MakeRequest(candidate, config));
-  if (config.culler && r.status == sim::EvalStatus::kGrasped &&
-      config.culler->Check(r.X_OH, r.joint_values, candidate.approach_O, 0.0) != environment::Blocked::kNone) {
+  CheckFinalPose(config.culler.get(), r);
+  return r;
+}
+
+void CheckFinalPose(const environment::Culler* culler, sim::EvalResult& r) {
+  if (culler && r.status == sim::EvalStatus::kGrasped &&
+      culler->Check(r.X_OH, r.joint_values, Eigen::Vector3d::UnitZ(), 0.0) != environment::Blocked::kNone) {
     r.status = sim::EvalStatus::kFinalBlocked;
   }
-  return r;
 }
 
 Planning::Planning(const superquadric::DecompositionTree& tree, const PlannerConfig& config,

@@ -87,8 +87,8 @@ struct PlannerConfig {
   /// along approach_O by its standoff), is culled when its round is made: not simulated,
   /// counted in LevelStats::start_blocked or approach_blocked. A simulated grasp whose
   /// hand at its final pose meets occupied space is kFinalBlocked (EvaluateCandidate):
-  /// never ranked. The simulation itself does not see the obstacles yet (a finger may
-  /// close through one).
+  /// never ranked. The simulation sees the obstacles through simulation.obstacles (the
+  /// hand stops at them); UseEnvironment sets both from one octree.
   std::shared_ptr<const environment::Culler> culler;
 
   /// Throws std::invalid_argument naming the first field out of range, e.g.
@@ -233,6 +233,20 @@ std::vector<Candidate> NodeCandidates(const superquadric::DecompositionTree& tre
 /// superquadric).
 environment::Blocked CullCandidate(const environment::Culler& culler, const Candidate& candidate);
 
+/// Obstacles from one octree for both uses: config.culler (culling, final check) and
+/// config.simulation.obstacles (the simulation's hand stops at them). `occupied` in W,
+/// X_WO the object's pose, `clearance` (m, [0, 0.05]) the distance the hand keeps. The
+/// simulation takes the occupied leaves within SimulationRegion(model, config). Throws
+/// std::invalid_argument as environment::Culler does.
+void UseEnvironment(PlannerConfig& config, std::shared_ptr<const octomap::OcTree> occupied,
+                    const Eigen::Isometry3d& X_WO, double clearance, const sim::SimModel& model);
+
+/// The box (in O) from which the simulation takes its obstacles: the object's bounds
+/// grown by the hand's preshape bounds' diagonal, the candidates' standoff, the
+/// approach's max travel and the object's own diagonal (a superquadric may stand out of
+/// the mesh), so that every hand a candidate simulates lies inside (Evaluate checks).
+Eigen::AlignedBox3d SimulationRegion(const sim::SimModel& model, const PlannerConfig& config);
+
 /// Adds one simulated candidate to a round's counters, as LevelStats defines them
 /// (simulated, then exactly one of start_in_collision, missed, final_blocked, quality_failed,
 /// not_force_closure, force_closure; stable, quality_fallbacks and best_epsilon on top).
@@ -257,9 +271,14 @@ struct Round {
   std::vector<Candidate> candidates;
 };
 
-/// Simulates one candidate: sim::Evaluate with MakeRequest(candidate, config); with
-/// config.culler, a grasp whose hand at its final pose (X_OH, joint values) meets occupied
-/// space becomes sim::EvalStatus::kFinalBlocked.
+/// The independent final check: with a culler, a grasped result whose hand at its final
+/// pose (X_OH, joint values) meets the culler's occupied space becomes
+/// sim::EvalStatus::kFinalBlocked. (The simulation's own obstacles stop the hand before
+/// it meets one; this catches a simulation run without them.)
+void CheckFinalPose(const environment::Culler* culler, sim::EvalResult& result);
+
+/// Simulates one candidate: sim::Evaluate with MakeRequest(candidate, config), then
+/// CheckFinalPose with config.culler.
 sim::EvalResult EvaluateCandidate(const sim::SimModel& model, sim::SimData& data, const Candidate& candidate,
                                   const PlannerConfig& config);
 

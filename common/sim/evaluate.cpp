@@ -151,7 +151,8 @@ class Simulation {
         scene_(data.scene()),
         s_(s),
         request_(request),
-        nl_(hand_.links().size()) {
+        nl_(hand_.links().size()),
+        obstacles_(request.obstacles.get()) {
     // Position within its finger's joint list of the joint that moves each link.
     dof_position_.assign(nl_, -1);
     for (std::size_t l = 1; l < nl_; ++l) {
@@ -177,26 +178,40 @@ class Simulation {
     r.fingers.resize(hand_.fingers().size());
     const Eigen::Isometry3d& X_OH0 = request_.X_OH;
 
-    // Start pose.
-    PlaceHand(X_OH0);
-    if (HandHitsObject() || HandInsideObject()) {
-      Finish(r, EvalStatus::kStartInCollision, X_OH0, 0.0);
-      timing_.approach = Seconds(t0, Clock::now());
-      return r;
-    }
-    // Approach in steps, then bisect to the first contact.
     const Eigen::Vector3d& a_H = hand_.settings().approach_axis_H;
     const auto pose_at = [&](double d) {
       Eigen::Isometry3d X = X_OH0;
       X.translate(d * a_H);
       return X;
     };
+    if (obstacles_) {
+      // Every obstacle the hand can meet from here on is in the region: the fingers
+      // close within the hand's bounds at the start and at the end of the approach.
+      PlaceHand(pose_at(s_.max_travel));
+      RequireCovered();
+    }
+    // Start pose.
+    PlaceHand(X_OH0);
+    if (obstacles_) RequireCovered();
+    if (HandHitsObject() || HandInsideObject()) {
+      Finish(r, EvalStatus::kStartInCollision, X_OH0, 0.0);
+      timing_.approach = Seconds(t0, Clock::now());
+      return r;
+    }
+    if (HandMeetsObstacle()) {
+      r.start_blocked = true;
+      Finish(r, EvalStatus::kStartInCollision, X_OH0, 0.0);
+      timing_.approach = Seconds(t0, Clock::now());
+      return r;
+    }
+    // Approach in steps, then bisect to the first contact with the object or an obstacle.
+    const auto blocked = [&] { return HandHitsObject() || HandMeetsObstacle(); };
     double free = 0.0, hit = -1.0;
     while (free < s_.max_travel) {
       const double next = std::min(free + s_.approach_step, s_.max_travel);
       ++r.steps.approach;
       PlaceHand(pose_at(next));
-      if (HandHitsObject()) {
+      if (blocked()) {
         hit = next;
         break;
       }
@@ -211,7 +226,12 @@ class Simulation {
       const double mid = 0.5 * (free + hit);
       ++r.steps.approach_bisection;
       PlaceHand(pose_at(mid));
-      (HandHitsObject() ? hit : free) = mid;
+      (blocked() ? hit : free) = mid;
+    }
+    if (obstacles_) {
+      // What stopped it: the object within the tolerance ahead, or else an obstacle.
+      PlaceHand(pose_at(hit));
+      r.approach_stopped = HandMeetsObstacle() && !HandHitsObject();
     }
     X_OH_ = pose_at(free);
     PlaceHand(X_OH_);
@@ -255,6 +275,36 @@ class Simulation {
     return false;
   }
 
+  // Whether a shape of link l, as placed, meets an obstacle (false without obstacles).
+  bool LinkMeetsObstacle(std::size_t l) {
+    if (!obstacles_) return false;
+    boxes_.clear();
+    scene_.ShapeBoxes(l, boxes_);
+    for (const OrientedBox& b : boxes_)
+      if (obstacles_->Meets(b)) return true;
+    return false;
+  }
+
+  bool HandMeetsObstacle() {
+    for (std::size_t l = 0; l < nl_; ++l)
+      if (LinkMeetsObstacle(l)) return true;
+    return false;
+  }
+
+  // The hand as placed lies within the obstacles' region.
+  void RequireCovered() {
+    for (std::size_t l = 0; l < nl_; ++l) {
+      boxes_.clear();
+      scene_.ShapeBoxes(l, boxes_);
+      for (const OrientedBox& b : boxes_) {
+        if (!obstacles_->Covers(b)) {
+          throw std::invalid_argument("EvalRequest.obstacles: link " + hand_.links()[l].name +
+                                      " reaches outside the region the obstacles were taken from");
+        }
+      }
+    }
+  }
+
   // A link wholly inside the object overlaps no triangle; on a closed mesh the parity of
   // a ray from each shape's centre tells.
   bool HandInsideObject() {
@@ -285,6 +335,10 @@ class Simulation {
     bool any = false;
     for (std::size_t l : moving) {
       bool hit = scene_.LinkHitsObject(l);
+      if (!hit && LinkMeetsObstacle(l)) {
+        hit = true;
+        if (touching) at_obstacle_.push_back(l);
+      }
       if (!hit && request_.self_collision) {
         for (std::size_t m = 0; m < nl_ && !hit; ++m) {
           if (!scene_.HasShapes(m) || !hand_.CollisionEnabled(static_cast<int>(l), static_cast<int>(m))) continue;
@@ -352,7 +406,9 @@ class Simulation {
         }
         SetFinger(f, hi, moving);
         touching.clear();
+        at_obstacle_.clear();
         Hits(moving, &touching);
+        if (!at_obstacle_.empty()) r.fingers[f].touched_obstacle = true;
         SetFinger(f, lo, moving);
         // The touching links stop with every joint up to the one that moves them.
         int stop_to = -1;
@@ -528,6 +584,9 @@ class Simulation {
   const Settings s_;
   const EvalRequest& request_;
   const std::size_t nl_;
+  const Obstacles* obstacles_;
+  std::vector<OrientedBox> boxes_;
+  std::vector<std::size_t> at_obstacle_;  // links that met an obstacle in the last Hits(…, &touching)
   std::vector<int> dof_position_;
   hand::HandState state_;
   std::vector<Eigen::Isometry3d> X_HL_;

@@ -253,6 +253,13 @@ bool Scene::Inside(const Eigen::Vector3d& p_O) {
   return distinct % 2 == 1;
 }
 
+void Scene::ShapeBoxes(std::size_t link, std::vector<OrientedBox>& out) const {
+  for (int i : links_[link]) {
+    const Ode::ShapeGeoms& g = ode_->shapes[static_cast<std::size_t>(i)];
+    out.push_back({g.obb.X_OB.translation(), g.obb.X_OB.linear(), g.shape.BoundingHalfExtents()});
+  }
+}
+
 void Scene::ShapeCentres(std::size_t link, std::vector<Eigen::Vector3d>& out) const {
   for (int i : links_[link]) {
     const dReal* p = dGeomGetPosition(ode_->shapes[static_cast<std::size_t>(i)].geom);

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "sim/obstacles.h"
 #include "sim/sim.h"
 
 namespace dtgrasp::sim::internal {
@@ -43,6 +44,9 @@ class Scene {
   double Penetration(std::size_t link);
   /// Ray parity: whether p_O is inside the (closed) mesh.
   bool Inside(const Eigen::Vector3d& p_O);
+  /// Appends the bounding box (hand::Shape::BoundingHalfExtents) of each shape of link
+  /// `link` as last placed, in O.
+  void ShapeBoxes(std::size_t link, std::vector<OrientedBox>& out) const;
   /// p_O of each shape's centre of link `link` as last placed.
   void ShapeCentres(std::size_t link, std::vector<Eigen::Vector3d>& out) const;
 

@@ -35,6 +35,7 @@
 #include "geometry/triangle_mesh.h"
 #include "hand/hand_model.h"
 #include "quality/quality.h"
+#include "sim/obstacles.h"
 
 namespace dtgrasp::sim {
 
@@ -146,14 +147,24 @@ struct EvalRequest {
   /// Also compute the hull volume (needs the full 6-D hull: slower).
   bool compute_volume = false;
   quality::Method quality_method = quality::Method::kFast;
+  /// The environment's occupied space around the object (sim/obstacles.h), or null for
+  /// none. The approach stops where the hand would meet an obstacle, as at the object,
+  /// and each finger stops where it would meet one; contacts are only ever with the
+  /// object. A start pose that meets one is kStartInCollision (start_blocked). Throws
+  /// std::invalid_argument when the hand at its start pose, or moved by max_travel,
+  /// reaches outside the region the obstacles were taken from.
+  std::shared_ptr<const Obstacles> obstacles;
 };
 
 enum class EvalStatus {
   kGrasped,           ///< approached, touched, fingers closed (see contacts and ε)
-  kStartInCollision,  ///< the hand overlaps the object (or a link is inside it) at the start pose
+  /// The hand overlaps the object (or a link is inside it) at the start pose, or meets an
+  /// obstacle there (EvalResult::start_blocked).
+  kStartInCollision,
   kMissed,            ///< nothing of the hand touched within max_travel
   /// Closed on the object, but the hand at its final pose meets an obstacle of the
-  /// environment (set by planner::EvaluateCandidate; Evaluate itself sees no obstacles).
+  /// environment (set by planner::EvaluateCandidate's independent check against the
+  /// octree; Evaluate's own obstacles stop the hand before it meets one).
   kFinalBlocked,
 };
 
@@ -173,7 +184,7 @@ struct Contact {
 /// Why a finger stopped.
 enum class FingerStop {
   kNotMoved,  ///< the evaluation ended before closing
-  kContact,   ///< its last joint stopped on contact (object or hand)
+  kContact,   ///< its last joint stopped on contact (object, hand or obstacle)
   kLimit,     ///< it reached its DOF limit (after any breakaway)
 };
 
@@ -185,6 +196,7 @@ struct FingerOutcome {
   double value = 0.0;           ///< DOF value at the end, rad
   bool broke_away = false;      ///< a breakaway joint stopped and later joints went on
   bool touched_object = false;  ///< some link of the finger is in contact with the object
+  bool touched_obstacle = false;  ///< a link of the finger stopped at an obstacle
 };
 
 struct EvalSteps {
@@ -204,6 +216,11 @@ struct EvalResult {
   std::vector<double> joint_values;  ///< per hand joint, rad, at the end
   std::vector<FingerOutcome> fingers;  ///< per closing DOF
   std::vector<Contact> contacts;       ///< grouped by link in link order
+  /// With obstacles: the start pose meets one (status kStartInCollision).
+  bool start_blocked = false;
+  /// With obstacles: the approach stopped at one before the hand touched the object (the
+  /// fingers then closed from there).
+  bool approach_stopped = false;
   /// Quality (when computed and status == kGrasped).
   bool quality_computed = false;
   double epsilon = 0.0;

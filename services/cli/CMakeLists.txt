@@ -16,6 +16,7 @@ add_executable(dtgrasp
   quality.cpp
   evaluate.cpp
   pose_option.cpp
+  environment_options.cpp
   make_scene.cpp
   plan_options.cpp
   grasp_table.cpp

@@ -1,4 +1,5 @@
 // dtgrasp evaluate MESH --pose x,y,z,qw,qx,qy,qz [--spread-deg 60] [--units mm] [--json]
+//                  [--env SCENE.bt|.ot] [--object-pose x,y,z,qw,qx,qy,qz] [--table] [--clearance M]
 
 #include <algorithm>
 #include <cmath>
@@ -13,10 +14,12 @@
 #include "archive/archive.h"
 #include "archive/grasp.h"
 #include "commands.h"
+#include "environment_options.h"
 #include "pose_option.h"
 #include "shared_options.h"
 #include "geometry/mesh_io.h"
 #include "hand/hand_model.h"
+#include "planner/planner.h"
 #include "sim/sim.h"
 
 namespace dtgrasp::cli {
@@ -32,6 +35,7 @@ struct EvaluateOptions {
   std::string hand;
   bool volume = false;
   bool json = false;
+  EnvironmentOptions environment;
 };
 
 // --spread-deg in radians, checked in the degrees the user typed: not finite or outside
@@ -59,8 +63,9 @@ std::string Vec(const Eigen::Vector3d& v) {
 }
 
 void PrintText(const sim::SimModel& model, const sim::EvalResult& r, std::ostream& out) {
-  out << "status        " << sim::ToString(r.status) << "\n";
+  out << "status        " << sim::ToString(r.status) << (r.start_blocked ? " (an obstacle)" : "") << "\n";
   if (r.status != sim::EvalStatus::kGrasped) return;
+  if (r.approach_stopped) out << "approach      stopped at an obstacle before touching the object\n";
   const Eigen::Quaterniond q(r.X_OH.rotation());
   out << "final pose    p " << Vec(r.X_OH.translation()) << " m  q (" << std::setprecision(5) << q.w() << ", "
       << q.x() << ", " << q.y() << ", " << q.z() << ")  after " << std::setprecision(4) << r.approach_distance
@@ -72,6 +77,10 @@ void PrintText(const sim::SimModel& model, const sim::EvalResult& r, std::ostrea
     out << " " << joints[j].name << "=" << std::fixed << std::setprecision(1) << r.joint_values[j] * 180.0 / M_PI;
   }
   out.unsetf(std::ios::floatfield);
+  out << "\nfingers      ";
+  for (const sim::FingerOutcome& f : r.fingers) {
+    out << " " << sim::ToString(f.stop) << (f.touched_obstacle ? " (obstacle)" : "") << (f.broke_away ? " (broke away)" : "");
+  }
   out << "\ncontacts      " << r.contacts.size() << "\n";
   for (const auto& c : r.contacts) {
     out << "  " << std::left << std::setw(14) << c.link_name << std::right << " p_OC " << Vec(c.p_OC) << "  nhat_OC "
@@ -102,19 +111,27 @@ void RegisterEvaluate(CLI::App& app) {
   cmd->add_option("--hand", opts->hand, "Hand grasp config (YAML); default the Barrett hand");
   cmd->add_flag("--volume", opts->volume, "Also compute the grasp wrench space volume");
   cmd->add_flag("--json", opts->json, "Print the result as JSON (the archive's GraspResult)");
+  AddEnvironmentOptions(cmd, &opts->environment);
   cmd->callback([opts]() {
     geometry::LoadOptions load;
     load.unit = geometry::ParseLengthUnit(opts->units);
     geometry::LoadedMesh loaded = geometry::LoadMesh(opts->mesh, load);
     const auto hand = LoadHand(opts->hand);
+    const Environment env = LoadEnvironment(opts->environment, loaded.mesh);
     const sim::SimModel model(hand, std::move(loaded.mesh));
     sim::SimData data(model);
+    // The obstacles as `plan` uses them (the same octree, pose and clearance give the
+    // same simulation, and the same final check).
+    planner::PlannerConfig config;
+    if (env.occupied) planner::UseEnvironment(config, env.occupied, env.X_WO, opts->environment.clearance, model);
     sim::EvalRequest request;
+    request.obstacles = config.simulation.obstacles;
     request.X_OH = PoseFromList(opts->pose, "--pose");
     if (opts->spread_deg) request.spread = SpreadFromDegrees(*opts->spread_deg, model.hand());
     request.mu = opts->mu;
     request.compute_volume = opts->volume;
-    const sim::EvalResult result = sim::Evaluate(model, data, request);
+    sim::EvalResult result = sim::Evaluate(model, data, request);
+    planner::CheckFinalPose(config.culler.get(), result);
     if (opts->json) {
       std::cout << archive::ToJson(archive::ToProto(model, request, result));
     } else {

@@ -14,11 +14,7 @@
 #include "cache/cache.h"
 #include "cache/decomposition_cache.h"
 #include "commands.h"
-#include "environment/culling.h"
-#include "environment/octree_io.h"
-#include "environment/scene.h"
-#include "environment/voxelise.h"
-#include "pose_option.h"
+#include "environment_options.h"
 #include "grasp_table.h"
 #include "plan_options.h"
 #include "planner/planner.h"
@@ -30,9 +26,6 @@ namespace dtgrasp::cli {
 
 namespace {
 
-/// Voxels of the --table shorthand without --env (with --env: the octree's).
-constexpr double kTableResolution = 0.005;
-
 struct PlanOptions {
   /// The options `submit` shares (plan_options.h): the job's parameters as a DDS
   /// JobRequest carries them, mapped to the config by messages::ToPlannerConfig, so
@@ -43,38 +36,8 @@ struct PlanOptions {
   std::string hand;
   bool no_cache = false;
   int threads = 0;
-  std::string env;
-  std::vector<double> object_pose;
-  bool table = false;
-  double clearance = 0.0;
+  EnvironmentOptions environment;
 };
-
-// The environment's culler, or null without --env and --table.
-std::shared_ptr<const environment::Culler> MakeCuller(const PlanOptions& o, const geometry::TriangleMesh& mesh,
-                                                      const hand::HandModel& hand) {
-  if (o.env.empty() && !o.table) {
-    if (!o.object_pose.empty()) throw std::invalid_argument("--object-pose needs --env");
-    return nullptr;
-  }
-  const Eigen::Isometry3d X_WO =
-      o.object_pose.empty() ? Eigen::Isometry3d::Identity() : PoseFromList(o.object_pose, "--object-pose");
-  std::shared_ptr<octomap::OcTree> tree =
-      o.env.empty() ? std::make_shared<octomap::OcTree>(kTableResolution) : environment::LoadOctree(o.env);
-  if (o.table) {
-    // The object resting on a table as scanned: O is W, z up, the table's top the plane
-    // through the mesh's lowest point.
-    if (!o.object_pose.empty()) throw std::invalid_argument("--table puts the object at W's origin: no --object-pose");
-    environment::Scene scene;
-    scene.table = environment::TableUnder(mesh);
-    std::shared_ptr<octomap::OcTree> table = environment::MakeScene(scene, tree->getResolution());
-    if (o.env.empty()) {
-      tree = std::move(table);
-    } else {
-      environment::InsertOccupied(*tree, *table);
-    }
-  }
-  return std::make_shared<const environment::Culler>(tree, X_WO, hand, o.clearance);
-}
 
 }  // namespace
 
@@ -92,18 +55,7 @@ void RegisterPlan(CLI::App& app) {
   cmd->add_option("-o,--output", opts->output, "Directory for grasps.json, grasps.pb and scene.glb");
   cmd->add_option("--cache", opts->cache_dir, "Decomposition cache directory");
   cmd->add_flag("--no-cache", opts->no_cache, "Neither read nor write the decomposition cache");
-  cmd->add_option("--env", opts->env,
-                  "Obstacles: an OctoMap octree (.bt, .ot) in the world frame W; a candidate whose hand meets "
-                  "occupied space at its start pose or on its approach is culled before simulation");
-  cmd->add_option("--object-pose", opts->object_pose, "The object's pose X_WO in the octree's frame, x,y,z,qw,qx,qy,qz (m)")
-      ->delimiter(',')
-      ->expected(7, 12);
-  cmd->add_flag("--table", opts->table,
-                "The object on a table: O is W (z up), the table's top the plane through the mesh's lowest point, "
-                "the space under it occupied (added to --env's octree, or alone at 5 mm voxels)");
-  cmd->add_option("--clearance", opts->clearance, "Distance the hand keeps from obstacles when culling, m")
-      ->check(CLI::Range(0.0, 0.05))
-      ->default_val(opts->clearance);
+  AddEnvironmentOptions(cmd, &opts->environment);
   cmd->callback([opts]() {
     planner::PlannerConfig config = PlannerConfigOf(&opts->planner);
     config.threads = opts->threads;
@@ -117,7 +69,7 @@ void RegisterPlan(CLI::App& app) {
     PrepareOutputDir(opts->output);
     const auto hand = LoadHand(opts->hand);
     geometry::LoadedMesh loaded = LoadObject(opts->planner, *hand, "plan");
-    config.culler = MakeCuller(*opts, loaded.mesh, *hand);  // a bad octree fails before the decomposition
+    const Environment env = LoadEnvironment(opts->environment, loaded.mesh);  // a bad octree fails before the decomposition
 
     const std::unique_ptr<cache::Cache> cache = OpenCache(opts->cache_dir, opts->no_cache);
     Progress progress("plan");
@@ -127,6 +79,7 @@ void RegisterPlan(CLI::App& app) {
     WarnIfNotStored(decomposition);
     const std::string input_hash = cache::MeshHash(loaded.mesh);
     const sim::SimModel model(hand, std::move(loaded.mesh));
+    if (env.occupied) planner::UseEnvironment(config, env.occupied, env.X_WO, opts->environment.clearance, model);
     const double start = progress.Seconds();
     const auto report = [&](const planner::PlanProgress& p) {
       const double rate = p.simulated / std::max(1e-9, progress.Seconds() - start);

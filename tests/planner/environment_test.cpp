@@ -1,7 +1,8 @@
-// Planning with obstacles (PlannerConfig::culler): an object on a table and in an open
-// bin. The grasps returned are checked independently of the culler — points filling the
-// hand's shapes at the start pose and along the approach, looked up in the octree — and
-// culling is compared with planning without it and discarding the colliding results.
+// Planning with obstacles (UseEnvironment: PlannerConfig::culler and the simulation's
+// obstacles): an object on a table and in an open bin. The grasps returned are checked
+// independently of the culler — points filling the hand's shapes at the start pose,
+// along the approach and at the end, looked up in the octree — and culling is compared
+// with planning without it and discarding what it would have culled.
 
 #include <gtest/gtest.h>
 
@@ -34,27 +35,29 @@ class PlanningWithObstacles : public ::testing::Test {
     mug_.reset();
     hand_.reset();
   }
-  static PlannerConfig Config(std::shared_ptr<const environment::Culler> culler = nullptr) {
+  static PlannerConfig Config() {
     PlannerConfig c;
     c.mode = Mode::kFull;
     c.threads = 2;
     c.compute_volume = false;
-    c.culler = std::move(culler);
     return c;
   }
-  static std::shared_ptr<const environment::Culler> CullerFor(const environment::Scene& scene) {
-    return std::make_shared<const environment::Culler>(environment::MakeScene(scene, 0.005),
-                                                       Eigen::Isometry3d::Identity(), *hand_);
+  // Config() with the scene's obstacles, culling and in the simulation.
+  static PlannerConfig ConfigWith(const environment::Scene& scene) {
+    PlannerConfig c = Config();
+    UseEnvironment(c, environment::MakeScene(scene, 0.005), Eigen::Isometry3d::Identity(), 0.0, *model_);
+    return c;
   }
   static environment::Scene Bin() {
-    // Walls 0.6 of the mug's height, 6 cm from it on each side (closer, every grasp's
-    // fingers close into the walls).
+    // Walls 0.6 of the mug's height, 15 cm from it on each side: the Barrett's open hand
+    // is about 25 cm across, and with the walls closer the fingers of every grasp from
+    // above stop on a wall's top or on the floor before they close on the mug.
     const Eigen::AlignedBox3d box = mug_->Bounds();
     environment::Scene scene;
     environment::Bin b;
     b.centre = box.center().head<2>();
-    b.size_x = box.sizes().x() + 0.12;
-    b.size_y = box.sizes().y() + 0.12;
+    b.size_x = box.sizes().x() + 0.30;
+    b.size_y = box.sizes().y() + 0.30;
     b.floor_z = box.min().z();
     b.wall_height = 0.6 * box.sizes().z();
     scene.bin = b;
@@ -122,8 +125,9 @@ std::unique_ptr<superquadric::DecompositionTree> PlanningWithObstacles::tree_;
 TEST_F(PlanningWithObstacles, OnATableNoGraspComesFromBelowOrMeetsTheTable) {
   environment::Scene scene;
   scene.table = environment::TableUnder(*mug_);
-  const auto culler = CullerFor(scene);
-  const PlanResult r = Plan(*model_, *tree_, Config(culler));
+  const PlannerConfig config = ConfigWith(scene);
+  const environment::Culler& culler = *config.culler;
+  const PlanResult r = Plan(*model_, *tree_, config);
   const PlanStats& s = r.stats;
   EXPECT_GT(s.start_blocked, 0u);
   EXPECT_GT(s.approach_blocked, 0u);
@@ -133,53 +137,73 @@ TEST_F(PlanningWithObstacles, OnATableNoGraspComesFromBelowOrMeetsTheTable) {
   for (const Grasp& g : r.grasps) {
     // Not from below: the hand starts above the table, moving no further down than it.
     EXPECT_GT(g.candidate.X_OH.translation().z(), top_z) << "grasp " << g.rank;
-    EXPECT_FALSE(HandMeetsOccupied(culler->occupied(), g.candidate)) << "grasp " << g.rank;
-    // Nor does the hand at its final pose, fingers closed.
-    EXPECT_FALSE(PoseMeetsOccupied(culler->occupied(), g.result.X_OH, g.result.joint_values)) << "grasp " << g.rank;
-  }
-  for (const Evaluation& e : r.evaluations) {
-    if (e.result.status == sim::EvalStatus::kFinalBlocked) {
-      EXPECT_EQ(culler->Check(e.result.X_OH, e.result.joint_values, e.candidate.approach_O, 0.0),
-                environment::Blocked::kStart);
-    }
+    EXPECT_FALSE(HandMeetsOccupied(culler.occupied(), g.candidate)) << "grasp " << g.rank;
   }
   EXPECT_EQ(s.simulated, s.start_in_collision + s.missed + s.final_blocked + s.not_force_closure +
                              s.quality_failed + s.force_closure);
-  // Every evaluation was clear of the table.
-  for (const Evaluation& e : r.evaluations) EXPECT_FALSE(HandMeetsOccupied(culler->occupied(), e.candidate));
-  // The independent check is not blind: without culling, many hands meet the table.
+  // The simulated hand stops at the table: no evaluation ends in it (so none is
+  // final_blocked), and the fingers of some stopped on it.
+  EXPECT_EQ(s.final_blocked, 0u);
+  std::size_t stopped_on_table = 0;
+  for (const Evaluation& e : r.evaluations) {
+    EXPECT_FALSE(HandMeetsOccupied(culler.occupied(), e.candidate));
+    EXPECT_FALSE(PoseMeetsOccupied(culler.occupied(), e.result.X_OH, e.result.joint_values)) << e.candidate.id.ToString();
+    for (const sim::FingerOutcome& f : e.result.fingers) stopped_on_table += f.touched_obstacle ? 1 : 0;
+    for (const sim::Contact& c : e.result.contacts) EXPECT_GE(c.p_OC.z(), top_z - 1e-9);  // on the mug
+  }
+  EXPECT_GT(stopped_on_table, 0u);
+  // The independent checks are not blind: without the obstacles many hands meet the
+  // table on their way in, and the same candidates simulated without them close fingers
+  // into it.
   const PlanResult all = Plan(*model_, *tree_, Config());
   std::size_t meeting = 0;
-  for (const Evaluation& e : all.evaluations) meeting += HandMeetsOccupied(culler->occupied(), e.candidate) ? 1 : 0;
+  for (const Evaluation& e : all.evaluations) meeting += HandMeetsOccupied(culler.occupied(), e.candidate) ? 1 : 0;
   EXPECT_GT(meeting, all.evaluations.size() / 2);
   EXPECT_LE(meeting, s.start_blocked + s.approach_blocked);  // the culler's boxes hold the shapes
+  std::size_t into_table = 0;
+  for (const Evaluation& e : all.evaluations) {
+    if (CullCandidate(culler, e.candidate) != environment::Blocked::kNone) continue;
+    into_table += PoseMeetsOccupied(culler.occupied(), e.result.X_OH, e.result.joint_values) ? 1 : 0;
+  }
+  EXPECT_GT(into_table, 0u);
 }
 
 TEST_F(PlanningWithObstacles, InABinOnlyGraspsFromAboveAndTheBestIsPlanningThenDiscarding) {
-  const auto culler = CullerFor(Bin());
-  const PlanResult culled = Plan(*model_, *tree_, Config(culler));
+  const PlannerConfig config = ConfigWith(Bin());
+  const environment::Culler& culler = *config.culler;
+  const PlanResult culled = Plan(*model_, *tree_, config);
   EXPECT_GT(culled.stats.start_blocked + culled.stats.approach_blocked, culled.stats.simulated);
   ASSERT_FALSE(culled.grasps.empty());
   const double wall_top = mug_->Bounds().min().z() + 0.6 * mug_->Bounds().sizes().z();
   for (const Grasp& g : culled.grasps) {
     EXPECT_LT(g.candidate.approach_O.z(), 0.0) << "grasp " << g.rank << " does not approach from above";
     EXPECT_GT(g.candidate.X_OH.translation().z(), wall_top) << "grasp " << g.rank;
-    EXPECT_FALSE(HandMeetsOccupied(culler->occupied(), g.candidate)) << "grasp " << g.rank;
-    EXPECT_FALSE(PoseMeetsOccupied(culler->occupied(), g.result.X_OH, g.result.joint_values)) << "grasp " << g.rank;
+    EXPECT_FALSE(HandMeetsOccupied(culler.occupied(), g.candidate)) << "grasp " << g.rank;
+    EXPECT_FALSE(PoseMeetsOccupied(culler.occupied(), g.result.X_OH, g.result.joint_values)) << "grasp " << g.rank;
   }
-  // Without culling, then discarding what collides — the open hand on its way in, or the
-  // closed hand at the end: the same grasps.
-  const PlanResult all = Plan(*model_, *tree_, Config());
+  // Without culling (the simulation still sees the walls), then discarding what the
+  // culler would have culled: the same grasps.
+  PlannerConfig unculled = config;
+  unculled.culler = nullptr;
+  const PlanResult all = Plan(*model_, *tree_, unculled);
   std::vector<Evaluation> kept;
+  std::size_t sim_blocked = 0;
   for (const Evaluation& e : all.evaluations) {
-    if (CullCandidate(*culler, e.candidate) != environment::Blocked::kNone) continue;
-    if (culler->Check(e.result.X_OH, e.result.joint_values, e.candidate.approach_O, 0.0) != environment::Blocked::kNone) {
+    if (CullCandidate(culler, e.candidate) != environment::Blocked::kNone) {
+      // The simulation alone also keeps such a hand out of the walls: it refuses to
+      // start in one, or stops at it.
+      if (e.result.status != sim::EvalStatus::kStartInCollision) {
+        EXPECT_FALSE(PoseMeetsOccupied(culler.occupied(), e.result.X_OH, e.result.joint_values))
+            << e.candidate.id.ToString();
+      }
+      sim_blocked += e.result.start_blocked || e.result.approach_stopped ? 1 : 0;
       continue;
     }
     kept.push_back(e);
   }
-  EXPECT_EQ(kept.size(), culled.stats.simulated - culled.stats.final_blocked);
-  const PlanResult discarded = RankAndCluster(kept, culled.stats, Config());
+  EXPECT_GT(sim_blocked, 0u);
+  EXPECT_EQ(kept.size(), culled.stats.simulated);
+  const PlanResult discarded = RankAndCluster(kept, culled.stats, config);
   ASSERT_EQ(discarded.grasps.size(), culled.grasps.size());
   for (std::size_t i = 0; i < culled.grasps.size(); ++i) {
     EXPECT_EQ(discarded.grasps[i].id, culled.grasps[i].id) << i;
@@ -196,10 +220,14 @@ TEST_F(PlanningWithObstacles, ObstaclesFarAwayChangeNothing) {
   environment::PlacedMesh box{"box", objects::MakeBox(0.2, 0.2, 0.2, 1), Eigen::Isometry3d::Identity()};
   box.X_WM.translation() = Eigen::Vector3d(2.0, 0.0, 0.0);
   scene.clutter.push_back(box);
-  const PlanResult with = Plan(*model_, *tree_, Config(CullerFor(scene)));
+  const PlanResult with = Plan(*model_, *tree_, ConfigWith(scene));
   const PlanResult without = Plan(*model_, *tree_, Config());
   EXPECT_EQ(with.stats.start_blocked + with.stats.approach_blocked, 0u);
   ASSERT_EQ(with.evaluations.size(), without.evaluations.size());
+  for (std::size_t i = 0; i < with.evaluations.size(); ++i) {
+    EXPECT_EQ(with.evaluations[i].result.X_OH.matrix(), without.evaluations[i].result.X_OH.matrix()) << i;
+    EXPECT_EQ(with.evaluations[i].result.joint_values, without.evaluations[i].result.joint_values) << i;
+  }
   ASSERT_EQ(with.grasps.size(), without.grasps.size());
   for (std::size_t i = 0; i < with.grasps.size(); ++i) {
     EXPECT_EQ(with.grasps[i].id, without.grasps[i].id);
