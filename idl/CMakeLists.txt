@@ -11,7 +11,7 @@
 # copy of the type descriptors. So the generation target gets a private name and
 # dtgrasp_idl is a static library that compiles the generated C exactly once (as C:
 # it cannot be compiled as C++). Consumers include "dtgrasp.h".
-set(dtgrasp_idl_files common.idl job.idl tree.idl work.idl results.idl dtgrasp.idl)
+set(dtgrasp_idl_files common.idl environment.idl job.idl tree.idl work.idl results.idl dtgrasp.idl)
 idlc_generate(TARGET dtgrasp_idl_generated FILES ${dtgrasp_idl_files}
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}
   WARNINGS no-implicit-extensibility)

@@ -99,7 +99,8 @@ int main(int argc, char** argv) {
                                        std::pair<const char*, const environment::Scene*>{"bin", &bin}}) {
       const std::shared_ptr<const octomap::OcTree> occupied = environment::MakeScene(*scene, 0.005);
       planner::PlannerConfig with = config;
-      planner::UseEnvironment(with, occupied, Eigen::Isometry3d::Identity(), 0.0, model);
+      planner::UseEnvironment(with, occupied, Eigen::Isometry3d::Identity(), 0.0, hand,
+                              planner::SimulationRegion(*hand, tree, with));
       const Row row = Cull(*with.culler, candidates);
       // The kept candidates (a sample), simulated without and with the obstacles, in
       // alternating blocks of 10 so that the machine's drift falls on both alike.

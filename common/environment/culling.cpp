@@ -19,9 +19,10 @@ const char* ToString(Blocked b) {
 }
 
 Culler::Culler(std::shared_ptr<const octomap::OcTree> occupied, const Eigen::Isometry3d& X_WO,
-               const hand::HandModel& hand, double clearance)
-    : occupied_(std::move(occupied)), X_WO_(X_WO), hand_(hand), clearance_(clearance) {
+               std::shared_ptr<const hand::HandModel> hand, double clearance)
+    : occupied_(std::move(occupied)), X_WO_(X_WO), hand_(std::move(hand)), clearance_(clearance) {
   if (!occupied_) throw std::invalid_argument("Culler: no octree");
+  if (!hand_) throw std::invalid_argument("Culler: no hand");
   if (!X_WO.matrix().allFinite()) throw std::invalid_argument("Culler: the object's pose X_WO is not finite");
   if (!std::isfinite(clearance) || clearance < 0.0 || clearance > 0.05) {
     throw std::invalid_argument("clearance " + std::to_string(clearance) + " m is out of range [0, 0.05]");
@@ -30,11 +31,11 @@ Culler::Culler(std::shared_ptr<const octomap::OcTree> occupied, const Eigen::Iso
 
 std::vector<OrientedBox> Culler::Boxes(const Eigen::Isometry3d& X_OH, const std::vector<double>& joint_values) const {
   std::vector<Eigen::Isometry3d> X_HL;
-  hand_.ForwardKinematics(joint_values, X_HL);
+  hand_->ForwardKinematics(joint_values, X_HL);
   const Eigen::Isometry3d X_WH = X_WO_ * X_OH;
   std::vector<OrientedBox> boxes;
-  for (std::size_t l = 0; l < hand_.links().size(); ++l) {
-    for (const hand::Shape& shape : hand_.links()[l].shapes) {
+  for (std::size_t l = 0; l < hand_->links().size(); ++l) {
+    for (const hand::Shape& shape : hand_->links()[l].shapes) {
       const Eigen::Isometry3d X_WG = X_WH * X_HL[l] * shape.X_LG;
       OrientedBox b;
       b.centre = X_WG.translation();
@@ -81,7 +82,7 @@ Blocked Culler::Check(const Eigen::Isometry3d& X_OH, const std::vector<double>& 
 
 Blocked Culler::CheckPreshape(const Eigen::Isometry3d& X_OH, double spread, const Eigen::Vector3d& approach_O,
                               double travel) const {
-  return Check(X_OH, hand_.MakeState(spread).joint_values, approach_O, travel);
+  return Check(X_OH, hand_->MakeState(spread).joint_values, approach_O, travel);
 }
 
 std::shared_ptr<const sim::Obstacles> SimulationObstacles(const octomap::OcTree& occupied, const Eigen::Isometry3d& X_WO,

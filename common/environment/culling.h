@@ -38,9 +38,9 @@ class Culler {
  public:
   /// `occupied` in W (shared: one octree serves every thread); X_WO the object's pose;
   /// `clearance` (m, [0, 0.05]) grows every hand shape. Throws std::invalid_argument for
-  /// a null octree, a non-finite pose or a clearance out of range.
-  Culler(std::shared_ptr<const octomap::OcTree> occupied, const Eigen::Isometry3d& X_WO, const hand::HandModel& hand,
-         double clearance = 0.0);
+  /// a null octree or hand, a non-finite pose or a clearance out of range.
+  Culler(std::shared_ptr<const octomap::OcTree> occupied, const Eigen::Isometry3d& X_WO,
+         std::shared_ptr<const hand::HandModel> hand, double clearance = 0.0);
 
   /// The hand at start pose X_OH (in O) with `joint_values` (its preshape: size
   /// hand.joints()), then moved `travel` m (>= 0) along the unit direction approach_O.
@@ -64,7 +64,7 @@ class Culler {
 
   std::shared_ptr<const octomap::OcTree> occupied_;
   Eigen::Isometry3d X_WO_;
-  const hand::HandModel& hand_;
+  std::shared_ptr<const hand::HandModel> hand_;
   double clearance_;
 };
 

@@ -376,6 +376,7 @@ class HandLoader {
         Fail("palm_link: '" + palm + "' is moved by joint '" + m.joints_[m.links_[l].parent_joint].name + "'");
     }
     m.X_HR_ = X_RP.inverse();
+    m.reach_ += m.X_HR_.translation().norm();
     return m;
   }
 
@@ -578,6 +579,7 @@ class HandLoader {
     m.joint_reach_.assign(m.joints_.size(), 0.0);
     for (std::size_t ji = 0; ji < m.joints_.size(); ++ji)
       m.joint_reach_[ji] = reach[static_cast<std::size_t>(m.joints_[ji].child_link)];
+    m.reach_ = nl > 0 ? reach[0] : 0.0;  // from the root link's origin; Load adds |p_HR|
   }
 
   std::filesystem::path config_;

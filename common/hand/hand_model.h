@@ -136,6 +136,10 @@ class HandModel {
   /// For each joint: the farthest any point of the shapes it moves lies from its axis, m
   /// (a point of those shapes moves at most reach * |dtheta|).
   const std::vector<double>& joint_reach() const { return joint_reach_; }
+  /// The farthest any point of the hand's shapes can lie from H's origin, in any joint
+  /// configuration, m (a bound: joint-origin offsets plus shape radii): every point of
+  /// the hand lies within this of the palm frame's origin.
+  double reach() const { return reach_; }
 
   /// The preshape: closing DOFs at their lower bounds, nothing stopped, spread set.
   /// Throws std::invalid_argument when spread is not finite or outside the spread range.
@@ -164,6 +168,7 @@ class HandModel {
   std::vector<char> collision_enabled_;  // links x links
   double thinnest_ = 0.0;
   std::vector<double> joint_reach_;
+  double reach_ = 0.0;
   Eigen::Isometry3d X_HR_ = Eigen::Isometry3d::Identity();  // root link R in H
 
   friend class HandLoader;

@@ -124,6 +124,10 @@ JobRequestOut::JobRequestOut(const Job& job) {
   sample_.mesh.triangles = Borrow<dds_sequence_unsigned_long>(triangles_);
   sample_.params = ToPlanParams(job.config);
   sample_.stamp_us = job.stamp_us;
+  SetString(sample_.environment_id, job.environment_id, "JobRequest.environment_id");
+  SetString(sample_.environment_hash, job.environment_hash, "JobRequest.environment_hash");
+  internal::Encode(job.X_WO, &sample_.X_WO);
+  sample_.clearance = job.clearance;
 }
 
 namespace {
@@ -169,6 +173,24 @@ Job DecodeJobRequest(const dtgrasp_msg_JobRequest& s, const MeshLimits& limits) 
   job.mesh = DecodeMesh(s.mesh, "JobRequest.mesh", limits);
   job.config = ToPlannerConfig(s.params, "JobRequest.params");
   job.stamp_us = s.stamp_us;
+  // The environment fields came last (appendable): a publisher that predates them sends
+  // none, and without an environment_id they are not read.
+  job.environment_id = internal::String(s.environment_id, "JobRequest.environment_id", false);
+  job.environment_hash = internal::String(s.environment_hash, "JobRequest.environment_hash", false);
+  if (job.environment_id.empty()) {
+    if (!job.environment_hash.empty()) {
+      throw BadSample("JobRequest.environment_hash = '" + job.environment_hash + "' is set without an environment_id");
+    }
+    return job;
+  }
+  if (job.environment_hash.empty()) {
+    throw BadSample("JobRequest.environment_hash is empty: it must name the environment's bytes (messages::OctreeHash)");
+  }
+  job.X_WO = internal::Decode(s.X_WO, "JobRequest.X_WO");
+  job.clearance = internal::Finite(s.clearance, "JobRequest.clearance");
+  if (job.clearance < 0.0 || job.clearance > 0.05) {
+    internal::Bad("JobRequest.clearance", job.clearance, "m is out of range [0, 0.05]");
+  }
   return job;
 }
 

@@ -35,8 +35,14 @@ struct Job {
   std::string source;               ///< for logs and archives
   std::string hand;                 ///< hand name for hand::HandConfigPath, e.g. "barrett"
   geometry::TriangleMesh mesh;      ///< in O, metres
-  planner::PlannerConfig config;    ///< threads 0
+  planner::PlannerConfig config;    ///< threads 0; no obstacles (see UseJobEnvironment)
   std::int64_t stamp_us = 0;        ///< submission time, µs since the Unix epoch
+  /// The obstacles: an Environment's id (empty: none), the hash of the bytes it was
+  /// submitted with, the object's pose in its frame W, the clearance (m, [0, 0.05]).
+  std::string environment_id;
+  std::string environment_hash;
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  double clearance = 0.0;
 };
 
 /// How large a received mesh may be: the receiving service's own limit.
@@ -63,7 +69,9 @@ class JobRequestOut {
 
 /// Throws BadSample: an empty job_id or hand, a mesh with no triangle, over `limits`,
 /// with a non-finite coordinate or one beyond geometry::kMaxCoordinate, an index out of
-/// range, sequence lengths not multiples of 3, params as ToPlannerConfig.
+/// range, sequence lengths not multiples of 3, params as ToPlannerConfig; an
+/// environment_id without a hash, or a hash without an id; with an id, X_WO not rigid or
+/// a clearance out of [0, 0.05] (without one, X_WO and clearance are not read).
 Job DecodeJobRequest(const dtgrasp_msg_JobRequest& sample, const MeshLimits& limits = {});
 
 /// idl/job.idl's JobState, in the same order (the order readers compare).

@@ -181,22 +181,44 @@ std::vector<std::size_t> Rank(const std::vector<Evaluation>& evaluations) {
   return ranking;
 }
 
-Eigen::AlignedBox3d SimulationRegion(const sim::SimModel& model, const PlannerConfig& config) {
-  const hand::HandModel& hand = model.hand();
-  const Eigen::AlignedBox3d bounds = model.mesh().Bounds();
-  const double hand_size = hand::HandBounds(hand, hand.MakeState(hand.settings().spread_preset).joint_values)
-                               .diagonal()
-                               .norm();
-  const double travel = config.simulation.max_travel.value_or(hand.settings().max_travel);
-  const double grow = hand_size + config.candidates.standoff + travel + bounds.diagonal().norm();
-  return Eigen::AlignedBox3d(bounds.min().array() - grow, bounds.max().array() + grow);
+namespace {
+
+// The largest clearance (environment::Culler's range), so a region holds for any.
+constexpr double kMaxClearance = 0.05;
+
+double ReachRadius(const hand::HandModel& hand, const PlannerConfig& config) {
+  return hand.reach() + config.simulation.max_travel.value_or(hand.settings().max_travel) + kMaxClearance;
+}
+
+}  // namespace
+
+Eigen::AlignedBox3d ReachRegion(const hand::HandModel& hand, const Eigen::Vector3d& p_OH, const PlannerConfig& config) {
+  if (!p_OH.allFinite()) throw std::invalid_argument("ReachRegion: the position is not finite");
+  const Eigen::Vector3d r = Eigen::Vector3d::Constant(ReachRadius(hand, config));
+  return Eigen::AlignedBox3d(p_OH - r, p_OH + r);
+}
+
+Eigen::AlignedBox3d SimulationRegion(const hand::HandModel& hand, const superquadric::DecompositionTree& tree,
+                                     const PlannerConfig& config) {
+  Eigen::AlignedBox3d region;
+  for (const superquadric::DecompositionNode& node : tree.nodes) {
+    const superquadric::Superquadric& sq = node.superquadric;
+    const Eigen::Vector3d half = sq.X_OS.linear().cwiseAbs() * sq.a;
+    region.extend(sq.X_OS.translation() - half);
+    region.extend(sq.X_OS.translation() + half);
+  }
+  if (region.isEmpty()) throw std::invalid_argument("SimulationRegion: the tree has no nodes");
+  const double grow = config.candidates.standoff + ReachRadius(hand, config);
+  return Eigen::AlignedBox3d(region.min().array() - grow, region.max().array() + grow);
 }
 
 void UseEnvironment(PlannerConfig& config, std::shared_ptr<const octomap::OcTree> occupied,
-                    const Eigen::Isometry3d& X_WO, double clearance, const sim::SimModel& model) {
-  auto culler = std::make_shared<const environment::Culler>(occupied, X_WO, model.hand(), clearance);
-  config.simulation.obstacles =
-      environment::SimulationObstacles(*occupied, X_WO, clearance, SimulationRegion(model, config));
+                    const Eigen::Isometry3d& X_WO, double clearance, std::shared_ptr<const hand::HandModel> hand,
+                    const Eigen::AlignedBox3d& region_O) {
+  if (!hand) throw std::invalid_argument("UseEnvironment: no hand");
+  if (!occupied) throw std::invalid_argument("UseEnvironment: no octree");
+  auto culler = std::make_shared<const environment::Culler>(occupied, X_WO, std::move(hand), clearance);
+  config.simulation.obstacles = environment::SimulationObstacles(*occupied, X_WO, clearance, region_O);
   config.culler = std::move(culler);
 }
 

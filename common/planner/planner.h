@@ -235,17 +235,24 @@ environment::Blocked CullCandidate(const environment::Culler& culler, const Cand
 
 /// Obstacles from one octree for both uses: config.culler (culling, final check) and
 /// config.simulation.obstacles (the simulation's hand stops at them). `occupied` in W,
-/// X_WO the object's pose, `clearance` (m, [0, 0.05]) the distance the hand keeps. The
-/// simulation takes the occupied leaves within SimulationRegion(model, config). Throws
-/// std::invalid_argument as environment::Culler does.
+/// X_WO the object's pose, `clearance` (m, [0, 0.05]) the distance the hand keeps;
+/// the simulation takes the occupied leaves within region_O (in O: SimulationRegion for
+/// a plan's candidates, ReachRegion for one start pose), and refuses a start pose from
+/// which the hand could reach outside it. Throws std::invalid_argument as
+/// environment::Culler does, and for a null hand or an empty region.
 void UseEnvironment(PlannerConfig& config, std::shared_ptr<const octomap::OcTree> occupied,
-                    const Eigen::Isometry3d& X_WO, double clearance, const sim::SimModel& model);
+                    const Eigen::Isometry3d& X_WO, double clearance, std::shared_ptr<const hand::HandModel> hand,
+                    const Eigen::AlignedBox3d& region_O);
 
-/// The box (in O) from which the simulation takes its obstacles: the object's bounds
-/// grown by the hand's preshape bounds' diagonal, the candidates' standoff, the
-/// approach's max travel and the object's own diagonal (a superquadric may stand out of
-/// the mesh), so that every hand a candidate simulates lies inside (Evaluate checks).
-Eigen::AlignedBox3d SimulationRegion(const sim::SimModel& model, const PlannerConfig& config);
+/// The box (in O) that every simulation of the tree's candidates stays in: each node's
+/// superquadric's bounding box (its approach points lie on it), grown by the standoff
+/// (the start poses) and by ReachRegion's radius.
+Eigen::AlignedBox3d SimulationRegion(const hand::HandModel& hand, const superquadric::DecompositionTree& tree,
+                                     const PlannerConfig& config);
+
+/// The box (in O) that a simulation starting with the hand's origin at p_OH stays in:
+/// p_OH ± (the hand's reach + the max travel + the largest clearance, 0.05 m).
+Eigen::AlignedBox3d ReachRegion(const hand::HandModel& hand, const Eigen::Vector3d& p_OH, const PlannerConfig& config);
 
 /// Adds one simulated candidate to a round's counters, as LevelStats defines them
 /// (simulated, then exactly one of start_in_collision, missed, final_blocked, quality_failed,

@@ -184,15 +184,16 @@ class Simulation {
       X.translate(d * a_H);
       return X;
     };
-    if (obstacles_) {
-      // Every obstacle the hand can meet from here on is in the region: the fingers
-      // close within the hand's bounds at the start and at the end of the approach.
-      PlaceHand(pose_at(s_.max_travel));
-      RequireCovered();
+    // Every obstacle the hand can meet is in the obstacles' region: the hand's origin
+    // moves at most max_travel, and no point of the hand lies farther than its reach
+    // from the origin, whatever the joints do.
+    if (obstacles_ && !obstacles_->Covers(X_OH0.translation(), hand_.reach() + s_.max_travel)) {
+      throw std::invalid_argument(
+          "EvalRequest.obstacles: the hand at this start pose can reach outside the region the obstacles were taken "
+          "from");
     }
     // Start pose.
     PlaceHand(X_OH0);
-    if (obstacles_) RequireCovered();
     if (HandHitsObject() || HandInsideObject()) {
       Finish(r, EvalStatus::kStartInCollision, X_OH0, 0.0);
       timing_.approach = Seconds(t0, Clock::now());
@@ -289,20 +290,6 @@ class Simulation {
     for (std::size_t l = 0; l < nl_; ++l)
       if (LinkMeetsObstacle(l)) return true;
     return false;
-  }
-
-  // The hand as placed lies within the obstacles' region.
-  void RequireCovered() {
-    for (std::size_t l = 0; l < nl_; ++l) {
-      boxes_.clear();
-      scene_.ShapeBoxes(l, boxes_);
-      for (const OrientedBox& b : boxes_) {
-        if (!obstacles_->Covers(b)) {
-          throw std::invalid_argument("EvalRequest.obstacles: link " + hand_.links()[l].name +
-                                      " reaches outside the region the obstacles were taken from");
-        }
-      }
-    }
   }
 
   // A link wholly inside the object overlaps no triangle; on a closed mesh the parity of

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -88,9 +89,14 @@ Obstacles::Obstacles(std::vector<Cube> cubes, const Eigen::Isometry3d& X_WO, dou
           f(static_cast<std::size_t>(x) + static_cast<std::size_t>(dims_.x()) *
                                              (static_cast<std::size_t>(y) + static_cast<std::size_t>(dims_.y()) * z));
   };
-  start_.assign(cells + 1, 0);
-  for (const Cube& c : cubes_) for_cells(c, [&](std::size_t k) { ++start_[k + 1]; });
-  for (std::size_t k = 0; k < cells; ++k) start_[k + 1] += start_[k];
+  std::vector<std::size_t> count(cells + 1, 0);
+  for (const Cube& c : cubes_) for_cells(c, [&](std::size_t k) { ++count[k + 1]; });
+  for (std::size_t k = 0; k < cells; ++k) count[k + 1] += count[k];
+  if (count[cells] > std::numeric_limits<std::uint32_t>::max()) {
+    throw std::invalid_argument("Obstacles: the cubes overlap so much that the grid would hold " +
+                                std::to_string(count[cells]) + " entries (an octree's leaves never overlap)");
+  }
+  start_.assign(count.begin(), count.end());
   items_.resize(start_[cells]);
   std::vector<std::uint32_t> next(start_.begin(), start_.end() - 1);
   for (std::size_t i = 0; i < cubes_.size(); ++i)
@@ -135,11 +141,11 @@ bool Obstacles::Meets(const OrientedBox& box_O) const {
   return false;
 }
 
-bool Obstacles::Covers(const OrientedBox& box_O) const {
+bool Obstacles::Covers(const Eigen::Vector3d& p_O, double radius) const {
   if (region_W_.isEmpty()) return true;
-  const OrientedBox b = InW(box_O);
-  const Eigen::Vector3d reach = b.R.cwiseAbs() * b.half;
-  return region_W_.contains(b.centre - reach) && region_W_.contains(b.centre + reach);
+  const Eigen::Vector3d p_W = X_WO_ * p_O;
+  const Eigen::Vector3d r = Eigen::Vector3d::Constant(radius + margin_);
+  return region_W_.contains(p_W - r) && region_W_.contains(p_W + r);
 }
 
 }  // namespace dtgrasp::sim

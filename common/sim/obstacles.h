@@ -48,18 +48,19 @@ class Obstacles {
   /// `cubes` in W (any sizes: an octree's pruned leaves are larger); X_WO the object's
   /// pose; `margin` (m, [0, 0.05]) grows every hand box tested (the clearance the hand
   /// keeps); `region_W` the space the cubes were taken from (every cube of the scene that
-  /// meets it is in `cubes`): a hand box reaching outside it cannot be answered, and
-  /// Evaluate refuses a start pose whose hand does (empty: the cubes are all there is).
-  /// Throws std::invalid_argument for a non-finite or non-rigid pose, a margin out of
-  /// range, a cube with a non-finite centre or a side <= 0.
+  /// meets it is in `cubes`): a hand reaching outside it cannot be answered, and
+  /// Evaluate refuses a start pose from which it could (empty: the cubes are all there
+  /// is). Throws std::invalid_argument for a non-finite or non-rigid pose, a margin out
+  /// of range, a cube with a non-finite centre or a side <= 0, cubes that overlap so
+  /// much that the grid would hold more than 2^32 - 1 entries.
   Obstacles(std::vector<Cube> cubes, const Eigen::Isometry3d& X_WO, double margin,
             const Eigen::AlignedBox3d& region_W = Eigen::AlignedBox3d());
 
   /// Whether the box (in O: centre, axes, half extents before the margin) meets a cube.
   bool Meets(const OrientedBox& box_O) const;
-  /// Whether the box (in O, half extents before the margin) lies inside region_W, grown
-  /// by the margin (always when the region is empty).
-  bool Covers(const OrientedBox& box_O) const;
+  /// Whether the ball of `radius` (m) about p_O (in O), grown by the margin, lies inside
+  /// region_W (always when the region is empty).
+  bool Covers(const Eigen::Vector3d& p_O, double radius) const;
 
   const std::vector<Cube>& cubes() const { return cubes_; }
   std::size_t size() const { return cubes_.size(); }

@@ -151,8 +151,9 @@ struct EvalRequest {
   /// none. The approach stops where the hand would meet an obstacle, as at the object,
   /// and each finger stops where it would meet one; contacts are only ever with the
   /// object. A start pose that meets one is kStartInCollision (start_blocked). Throws
-  /// std::invalid_argument when the hand at its start pose, or moved by max_travel,
-  /// reaches outside the region the obstacles were taken from.
+  /// std::invalid_argument when the ball of the hand's reach plus max_travel about the
+  /// start pose's origin is not inside the region the obstacles were taken from (the hand
+  /// could meet an obstacle that is not there).
   std::shared_ptr<const Obstacles> obstacles;
 };
 

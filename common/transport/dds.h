@@ -182,6 +182,13 @@ class Writer {
   /// readers see it NOT_ALIVE_DISPOSED and the writer drops its history. Throws DdsError.
   void Dispose(const T& key) { internal::Check(dds_dispose(entity_.handle(), &key), "dds_dispose"); }
 
+  /// Unregisters the instance whose key fields `key` holds: the writer drops its history
+  /// of it, without disposing it (another writer of the instance still serves it; with
+  /// none, readers see NOT_ALIVE_NO_WRITERS). Throws DdsError.
+  void Unregister(const T& key) {
+    internal::Check(dds_unregister_instance(entity_.handle(), &key), "dds_unregister_instance");
+  }
+
   /// Readers currently matched.
   std::uint32_t MatchedReaders() const {
     return internal::MatchedCount(entity_.handle(), internal::MatchKind::kPublication);

@@ -78,6 +78,8 @@ Qos BoundedStream(std::int32_t max_samples) {
 
 Qos Jobs() { return LatestPerInstance(DDS_SECS(10), kMaxQueuedRequests); }
 
+Qos Environments() { return LatestPerInstance(DDS_SECS(10), kMaxEnvironments); }
+
 Qos State(std::int32_t max_instances) { return LatestPerInstance(DDS_SECS(1), max_instances); }
 
 Qos Status() { return State(); }

@@ -61,6 +61,15 @@ inline constexpr std::int32_t kStatusDepth = 16;
 ///   that exits does not dispose (cancel) its jobs; readers see NOT_ALIVE_NO_WRITERS.
 Qos Jobs();
 
+/// Environments at most that a reader or writer holds (each an octree of up to 64 MiB).
+inline constexpr std::int32_t kMaxEnvironments = 64;
+
+/// Environment, on writers and readers alike: Jobs()'s policies (RELIABLE with a 10 s
+/// blocking bound, as large fragmented samples need; TRANSIENT_LOCAL, so that a service
+/// started late gets the environments its jobs name; KEEP_LAST 1 per environment_id; no
+/// autodispose), with RESOURCE_LIMITS max_instances = max_samples = kMaxEnvironments.
+Qos Environments();
+
 /// The per-job state topics (DecompositionTree, PlanRounds, GraspSet, JobControl; JobStatus
 /// through Status()), on writers and readers alike:
 /// - RELIABILITY RELIABLE, max_blocking_time 1 s

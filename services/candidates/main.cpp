@@ -25,6 +25,8 @@
 
 #include "dispatch/dispatcher.h"
 #include "hand/hand_model.h"
+#include "environments.h"
+#include "messages/environment.h"
 #include "messages/job.h"
 #include "messages/results.h"
 #include "messages/tree.h"
@@ -67,7 +69,8 @@ class Candidates {
         control_(participant, topics_.job_control, transport::qos::State()),
         statuses_(participant, topics_.job_status, transport::qos::StatusReader()),
         rounds_(participant, topics_.rounds, transport::qos::State()),
-        status_(participant, topics_.job_status, transport::qos::Status()) {}
+        status_(participant, topics_.job_status, transport::qos::Status()),
+        environments_(kName, participant, topics_) {}
 
   void AttachTo(transport::Waitset& waitset) {
     waitset.Attach(requests_);
@@ -76,9 +79,11 @@ class Candidates {
     waitset.Attach(results_);
     waitset.Attach(control_);
     waitset.Attach(statuses_);
+    environments_.AttachTo(waitset);
   }
 
   void Drain(Clock::time_point now) {
+    environments_.Drain();
     TakeRequests();
     TakeTrees();
     StartReady(now);
@@ -122,7 +127,7 @@ class Candidates {
   // What a job was started with, kept until its status is final (for a replay).
   struct Plan {
     superquadric::DecompositionTree tree;
-    planner::PlannerConfig config;
+    planner::PlannerConfig config;  // with the job's environment: culling as plan does
     hand::GraspSettings settings;
   };
   struct Pending {
@@ -169,13 +174,34 @@ class Candidates {
         ++it;
         continue;
       }
+      // A job with obstacles waits for its environment (the decomposer accepted it
+      // holding it, so it comes); one that cannot serve the job fails it.
+      const messages::Environment* env = nullptr;
+      if (!it->second.job->environment_id.empty()) {
+        std::string problem;
+        env = environments_.For(*it->second.job, &problem);
+        if (env == nullptr && problem.empty()) {
+          ++it;
+          continue;
+        }
+        if (env == nullptr) {
+          const std::string id = it->first;
+          it = pending_.erase(it);
+          Fail(id, problem);
+          continue;
+        }
+      }
       const std::string id = it->first;
       Pending p = std::move(it->second);
       it = pending_.erase(it);
       try {
-        const hand::HandModel hand = hand::HandModel::Load(hand::HandConfigPath(p.job->hand));
+        const auto hand = std::make_shared<const hand::HandModel>(hand::HandModel::Load(hand::HandConfigPath(p.job->hand)));
+        planner::PlannerConfig config = p.job->config;
+        if (env != nullptr) {
+          messages::UseJobEnvironment(config, *p.job, *env, hand, planner::SimulationRegion(*hand, p.tree->tree, config));
+        }
         Plan& plan = plans_[id];
-        plan = Plan{std::move(p.tree->tree), p.job->config, hand.settings()};
+        plan = Plan{std::move(p.tree->tree), std::move(config), hand->settings()};
         coordinator_.StartJob(id, plan.tree, plan.config, plan.settings, now);
       } catch (const std::exception& e) {
         Fail(id, e.what());
@@ -378,6 +404,7 @@ class Candidates {
   transport::Reader<dtgrasp_msg_JobStatus> statuses_;
   transport::Writer<dtgrasp_msg_PlanRounds> rounds_;
   transport::Writer<dtgrasp_msg_JobStatus> status_;
+  service::EnvironmentStore environments_;
   std::map<std::string, std::unique_ptr<transport::Writer<dtgrasp_msg_WorkAssignment>>> writers_;
   std::map<std::string, Pending> pending_;
   std::map<std::string, Plan> plans_;

@@ -122,11 +122,14 @@ void RegisterEvaluate(CLI::App& app) {
     sim::SimData data(model);
     // The obstacles as `plan` uses them (the same octree, pose and clearance give the
     // same simulation, and the same final check).
-    planner::PlannerConfig config;
-    if (env.occupied) planner::UseEnvironment(config, env.occupied, env.X_WO, opts->environment.clearance, model);
     sim::EvalRequest request;
-    request.obstacles = config.simulation.obstacles;
     request.X_OH = PoseFromList(opts->pose, "--pose");
+    planner::PlannerConfig config;
+    if (env.occupied) {
+      planner::UseEnvironment(config, env.occupied, env.X_WO, opts->environment.clearance, hand,
+                              planner::ReachRegion(*hand, request.X_OH.translation(), config));
+    }
+    request.obstacles = config.simulation.obstacles;
     if (opts->spread_deg) request.spread = SpreadFromDegrees(*opts->spread_deg, model.hand());
     request.mu = opts->mu;
     request.compute_volume = opts->volume;

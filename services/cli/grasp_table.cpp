@@ -147,8 +147,10 @@ void WriteScene(const std::filesystem::path& file, const sim::SimModel& model,
 
 void WritePlanFiles(const std::filesystem::path& dir, const sim::SimModel& model,
                     const superquadric::DecompositionTree& tree, const planner::PlannerConfig& config,
-                    const planner::PlanResult& result, const std::string& input_hash, const std::string& source) {
-  const archive::GraspPlan plan = archive::ToProto(model, tree, config, result, input_hash, source);
+                    const planner::PlanResult& result, const std::string& input_hash, const std::string& source,
+                    const archive::PlanEnvironment* environment) {
+  archive::GraspPlan plan = archive::ToProto(model, tree, config, result, input_hash, source);
+  if (environment != nullptr) *plan.mutable_environment() = *environment;
   std::ofstream json(dir / "grasps.json");
   json << archive::ToJson(plan);
   if (!json) throw std::runtime_error((dir / "grasps.json").string() + ": cannot write");

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "archive.pb.h"
 #include "format.h"
 
 #include "planner/planner.h"
@@ -43,6 +44,7 @@ void PrintGrasps(const planner::PlanStats& stats, const std::vector<planner::Gra
 /// naming a file that cannot be written.
 void WritePlanFiles(const std::filesystem::path& dir, const sim::SimModel& model,
                     const superquadric::DecompositionTree& tree, const planner::PlannerConfig& config,
-                    const planner::PlanResult& result, const std::string& input_hash, const std::string& source);
+                    const planner::PlanResult& result, const std::string& input_hash, const std::string& source,
+                    const archive::PlanEnvironment* environment = nullptr);
 
 }  // namespace dtgrasp::cli

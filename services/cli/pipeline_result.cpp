@@ -7,6 +7,7 @@
 #include "cache/cache.h"
 #include "grasp_table.h"
 #include "hand/hand_model.h"
+#include "messages/environment.h"
 #include "sim/sim.h"
 
 namespace dtgrasp::cli {
@@ -52,7 +53,9 @@ void WriteResult(PipelineClient& client, const std::string& dir, const messages:
   const sim::SimModel model(hand, job.mesh);
   const planner::PlanResult result = PlanResultOf(set, job.config, rounds, job.stamp_us);
   const std::filesystem::path path = dir;
-  WritePlanFiles(path, model, tree->tree, job.config, result, input_hash, job.source);
+  const archive::PlanEnvironment environment = messages::PlanEnvironmentOf(job);
+  WritePlanFiles(path, model, tree->tree, job.config, result, input_hash, job.source,
+                 job.environment_id.empty() ? nullptr : &environment);
   out << "wrote " << (path / "grasps.json").string() << ", grasps.pb and scene.glb (object, leaf "
       << "superquadrics, the hand at each grasp)\n";
 }

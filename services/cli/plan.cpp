@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -15,6 +16,7 @@
 #include "cache/decomposition_cache.h"
 #include "commands.h"
 #include "environment_options.h"
+#include "messages/environment.h"
 #include "grasp_table.h"
 #include "plan_options.h"
 #include "planner/planner.h"
@@ -79,7 +81,10 @@ void RegisterPlan(CLI::App& app) {
     WarnIfNotStored(decomposition);
     const std::string input_hash = cache::MeshHash(loaded.mesh);
     const sim::SimModel model(hand, std::move(loaded.mesh));
-    if (env.occupied) planner::UseEnvironment(config, env.occupied, env.X_WO, opts->environment.clearance, model);
+    if (env.occupied) {
+      planner::UseEnvironment(config, env.occupied, env.X_WO, opts->environment.clearance, hand,
+                              planner::SimulationRegion(*hand, decomposition.tree, config));
+    }
     const double start = progress.Seconds();
     const auto report = [&](const planner::PlanProgress& p) {
       const double rate = p.simulated / std::max(1e-9, progress.Seconds() - start);
@@ -103,7 +108,15 @@ void RegisterPlan(CLI::App& app) {
     PrintGrasps(result.stats, result.grasps, ContextOf(config), std::cout);
     if (!opts->output.empty()) {
       const std::filesystem::path dir = opts->output;
-      WritePlanFiles(dir, model, decomposition.tree, config, result, input_hash, mesh);
+      std::optional<archive::PlanEnvironment> environment;
+      if (env.occupied) {
+        const EnvironmentOptions& e = opts->environment;
+        const std::string source = e.env.empty() ? "table under the mesh"
+                                                 : e.env + (e.table ? " and a table under the mesh" : "");
+        environment = messages::PlanEnvironmentOf(source, *env.occupied, env.X_WO, e.clearance);
+      }
+      WritePlanFiles(dir, model, decomposition.tree, config, result, input_hash, mesh,
+                     environment ? &*environment : nullptr);
       std::cout << "wrote " << (dir / "grasps.json").string() << ", grasps.pb and scene.glb (object, leaf "
                 << "superquadrics, the hand at each grasp)\n";
     }

@@ -1,5 +1,6 @@
 // dtgrasp submit MESH [planner options] [--hand NAME] [--id JOB] [--wait [-o DIR]]
 //                [--timeout S] [--domain N]
+//                [--env SCENE.bt|.ot] [--object-pose x,y,z,qw,qx,qy,qz] [--table] [--clearance M]
 
 #include <unistd.h>
 
@@ -15,6 +16,8 @@
 #include <string>
 
 #include "commands.h"
+#include "environment_options.h"
+#include "messages/environment.h"
 #include "format.h"
 #include "hand/hand_model.h"
 #include "messages/job.h"
@@ -40,6 +43,7 @@ struct SubmitOptions {
   std::string output;
   double timeout = 30.0;
   int domain = -1;
+  EnvironmentOptions environment;
 };
 
 /// "<host>-<pid>-<UTC time>-<4 random hex digits>": unique across hosts, processes and
@@ -89,6 +93,7 @@ void RegisterSubmit(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->default_val(30);
   AddDomainOption(cmd, &opts->domain);
+  AddEnvironmentOptions(cmd, &opts->environment);
   cmd->callback([opts]() {
     const planner::PlannerConfig config = [&] {
       planner::PlannerConfig c = PlannerConfigOf(&opts->planner);
@@ -108,6 +113,17 @@ void RegisterSubmit(CLI::App& app) {
     job.hand = opts->hand;
     job.mesh = LoadObject(opts->planner, *hand, "submit").mesh;
     job.config = config;
+    // The obstacles travel as an Environment (its id from its bytes' hash, so the same
+    // octree is the same environment) that the job names.
+    std::optional<messages::Environment> environment;
+    if (const Environment env = LoadEnvironment(opts->environment, job.mesh); env.occupied) {
+      environment = messages::MakeEnvironment("pending", "world", env.occupied, 0);
+      environment->environment_id = "env-" + environment->hash;
+      job.environment_id = environment->environment_id;
+      job.environment_hash = environment->hash;
+      job.X_WO = env.X_WO;
+      job.clearance = opts->environment.clearance;
+    }
 
     // Before the participant: Cyclone's threads inherit the blocked signals.
     std::optional<service::StopSignal> stop;
@@ -127,6 +143,14 @@ void RegisterSubmit(CLI::App& app) {
       stop->Attach(&guard);
     }
     job.stamp_us = service::NowMicros();
+    // Written before the request: the decomposer accepts the job once it holds it (and
+    // republishes it, so it outlives this process).
+    std::optional<transport::Writer<dtgrasp_msg_Environment>> environment_writer;
+    if (environment) {
+      environment->stamp_us = job.stamp_us;
+      environment_writer.emplace(client.participant, client.topics.environment, transport::qos::Environments());
+      environment_writer->Write(messages::EnvironmentOut(*environment).sample());
+    }
     {
       const messages::JobRequestOut request(job);
       writer.Write(request.sample());

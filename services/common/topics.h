@@ -1,5 +1,5 @@
 #pragma once
-// The nine topics of the pipeline (docs/dds.md §5), created once per participant: each
+// The ten topics of the pipeline (docs/dds.md §5), created once per participant: each
 // service and the CLI use the members they need. Creating a topic costs a few local
 // entities, no traffic.
 
@@ -18,7 +18,8 @@ struct Topics {
         worker_status(p, dtgrasp_msg_WorkerStatus_desc, dtgrasp_msg_WORKER_STATUS_TOPIC),
         rounds(p, dtgrasp_msg_PlanRounds_desc, dtgrasp_msg_ROUNDS_TOPIC),
         sim_results(p, dtgrasp_msg_SimResults_desc, dtgrasp_msg_SIM_RESULTS_TOPIC),
-        grasp_set(p, dtgrasp_msg_GraspSet_desc, dtgrasp_msg_GRASP_SET_TOPIC) {}
+        grasp_set(p, dtgrasp_msg_GraspSet_desc, dtgrasp_msg_GRASP_SET_TOPIC),
+        environment(p, dtgrasp_msg_Environment_desc, dtgrasp_msg_ENVIRONMENT_TOPIC) {}
 
   transport::Topic<dtgrasp_msg_JobRequest> job_request;
   transport::Topic<dtgrasp_msg_JobStatus> job_status;
@@ -29,6 +30,7 @@ struct Topics {
   transport::Topic<dtgrasp_msg_PlanRounds> rounds;
   transport::Topic<dtgrasp_msg_SimResults> sim_results;
   transport::Topic<dtgrasp_msg_GraspSet> grasp_set;
+  transport::Topic<dtgrasp_msg_Environment> environment;
 };
 
 }  // namespace dtgrasp::service

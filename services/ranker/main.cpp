@@ -37,6 +37,7 @@
 #include "archive/archive.h"
 #include "archive/plan.h"
 #include "hand/hand_model.h"
+#include "messages/environment.h"
 #include "messages/job.h"
 #include "messages/results.h"
 #include "messages/tree.h"
@@ -325,6 +326,7 @@ class Ranker {
     archive::GraspPlan plan =
         archive::ToProto(model, job.tree->tree, job.job.config, result, job.tree->mesh_hash, job.job.source);
     plan.set_job_id(id);  // what a restarted ranker checks against the directory's name
+    if (!job.job.environment_id.empty()) *plan.mutable_environment() = messages::PlanEnvironmentOf(job.job);
     std::ofstream json(dir / "grasps.json");
     json << archive::ToJson(plan);
     archive::WriteBinary(dir / "grasps.pb", plan);

@@ -8,7 +8,9 @@
 // so one worker per core is the unit of scale) and publishes the SimResults. Announces
 // itself on WorkerStatus about every 250 ms (slots = batches it holds at once) and
 // disposes its status on a clean exit. A candidate whose simulation throws (a request
-// the hand cannot do) fails the job with a JobStatus naming it.
+// the hand cannot do) fails the job with a JobStatus naming it. A job that names an
+// environment runs once that Environment (with the job's hash) is held: the hand stops at
+// its obstacles and final poses are checked against it, as in `dtgrasp plan`.
 
 #include <unistd.h>
 
@@ -22,6 +24,8 @@
 #include <string>
 
 #include "hand/hand_model.h"
+#include "environments.h"
+#include "messages/environment.h"
 #include "messages/job.h"
 #include "messages/results.h"
 #include "messages/work.h"
@@ -66,7 +70,8 @@ class SimWorker {
         work_(participant, topics_.work_assignment, transport::qos::Work(), transport::WorkerPartition(options.id)),
         results_(participant, topics_.sim_results, transport::qos::Results()),
         heartbeat_(participant, topics_.worker_status, transport::qos::Heartbeat()),
-        failures_(participant, topics_.job_status, transport::qos::Status()) {
+        failures_(participant, topics_.job_status, transport::qos::Status()),
+        environments_(kName, participant, topics_) {
     status_.worker_id = options.id;
     status_.host = HostName();
     status_.pid = static_cast<std::int32_t>(getpid());
@@ -79,9 +84,11 @@ class SimWorker {
     waitset.Attach(requests_);
     waitset.Attach(statuses_);
     waitset.Attach(work_);
+    environments_.AttachTo(waitset);
   }
 
   void Drain() {
+    environments_.Drain();
     for (auto loan = requests_.Take(1); !loan.empty(); loan = requests_.Take(1)) {
       const std::string id(transport::GetString(loan[0].job_id));
       if (!loan.info(0).valid_data) {
@@ -122,10 +129,21 @@ class SimWorker {
     }
   }
 
-  /// Runs one batch whose job is known; false when none can run now.
+  /// Runs one batch whose job (and its environment) is known; false when none can run now.
   bool Step() {
     for (auto it = queue_.begin(); it != queue_.end(); ++it) {
       const auto job = jobs_.find(it->work.job_id);
+      if (job != jobs_.end() && !job->second.environment_id.empty()) {
+        std::string problem;
+        if (environments_.For(job->second, &problem) == nullptr) {
+          if (problem.empty()) continue;  // not come yet
+          const std::string id = it->work.job_id;
+          service::Log(kName, id, problem);
+          service::PublishStatus(failures_, id, messages::JobState::kFailed, problem);
+          Forget(id, "its environment cannot serve it");
+          return true;
+        }
+      }
       if (job == jobs_.end()) {
         if (Clock::now() - it->received > std::chrono::milliseconds(it->work.deadline_ms)) {
           service::Log(kName, it->work.job_id, "batch " + std::to_string(it->work.batch_id) +
@@ -145,7 +163,13 @@ class SimWorker {
 
   bool Runnable() const {
     for (const Queued& q : queue_) {
-      if (jobs_.count(q.work.job_id) > 0) return true;
+      const auto job = jobs_.find(q.work.job_id);
+      if (job == jobs_.end()) continue;
+      std::string problem;
+      if (job->second.environment_id.empty() || environments_.For(job->second, &problem) != nullptr ||
+          !problem.empty()) {
+        return true;
+      }
     }
     return false;
   }
@@ -185,6 +209,10 @@ class SimWorker {
     std::string job;
     std::unique_ptr<sim::SimModel> model;
     std::unique_ptr<sim::SimData> data;
+    planner::PlannerConfig config;  // the job's, with its environment
+    // Where the simulation's obstacles were taken from (in O): grown to hold each batch's
+    // start poses (planner::ReachRegion); the results do not depend on it.
+    Eigen::AlignedBox3d region;
   };
 
   void Forget(const std::string& id, const std::string& why) {
@@ -215,12 +243,14 @@ class SimWorker {
         model_ = Model{};  // free the previous job's model first
         model_.model = std::make_unique<sim::SimModel>(Hand(job.hand), job.mesh);
         model_.data = std::make_unique<sim::SimData>(*model_.model);
+        model_.config = job.config;
         model_.job = work.job_id;
         service::Log(kName, work.job_id, "model built: " + std::to_string(job.mesh.triangles.size()) + " triangles");
       }
+      if (!job.environment_id.empty()) UseEnvironmentFor(work, job);
       out.results.reserve(work.candidates.size());
       for (const planner::Candidate& c : work.candidates) {
-        out.results.push_back({c, planner::EvaluateCandidate(*model_.model, *model_.data, c, job.config)});
+        out.results.push_back({c, planner::EvaluateCandidate(*model_.model, *model_.data, c, model_.config)});
       }
     } catch (const std::exception& e) {
       const std::string message = std::string("simulation failed in batch ") + std::to_string(work.batch_id) + ": " + e.what();
@@ -242,6 +272,27 @@ class SimWorker {
     if (queue_.empty()) status_.job_id.clear();
   }
 
+  // The job's environment for this batch: the obstacles re-taken when a start pose of the
+  // batch could reach outside the region they were taken from (with room to spare, so
+  // that the next batches fit).
+  void UseEnvironmentFor(const messages::WorkAssignment& work, const messages::Job& job) {
+    const hand::HandModel& hand = model_.model->hand();
+    Eigen::AlignedBox3d needed;
+    for (const planner::Candidate& c : work.candidates) {
+      needed.extend(planner::ReachRegion(hand, c.X_OH.translation(), job.config));
+    }
+    if (needed.isEmpty() || (model_.config.culler && model_.region.contains(needed))) return;
+    std::string problem;
+    const messages::Environment* env = environments_.For(job, &problem);
+    if (env == nullptr) throw std::runtime_error(problem.empty() ? "its environment is not held" : problem);
+    model_.region = needed.extend(model_.region);
+    model_.region = Eigen::AlignedBox3d(model_.region.min().array() - 0.25, model_.region.max().array() + 0.25);
+    model_.config = job.config;
+    messages::UseJobEnvironment(model_.config, job, *env, model_.model->hand_ptr(), model_.region);
+    service::Log(kName, work.job_id, "obstacles: " + std::to_string(model_.config.simulation.obstacles->size()) +
+                                         " occupied cubes of environment '" + job.environment_id + "'");
+  }
+
   double Rate(Clock::time_point now) {
     constexpr auto kWindow = std::chrono::seconds(10);
     while (!done_.empty() && now - done_.front().first > kWindow) done_.pop_front();
@@ -259,6 +310,7 @@ class SimWorker {
   transport::Writer<dtgrasp_msg_SimResults> results_;
   transport::Writer<dtgrasp_msg_WorkerStatus> heartbeat_;
   transport::Writer<dtgrasp_msg_JobStatus> failures_;
+  service::EnvironmentStore environments_;
   std::map<std::string, messages::Job> jobs_;
   std::deque<std::string> order_;  // job ids, oldest first
   std::map<std::string, std::shared_ptr<const hand::HandModel>> hands_;

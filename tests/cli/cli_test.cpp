@@ -134,6 +134,56 @@ TEST(CliTest, PlanCullsOnATableAndRefusesABadOctree) {
   EXPECT_NE(pose.err.find("--object-pose needs --env"), std::string::npos) << pose.err;
 }
 
+// With obstacles the simulated hand stops at them; grasps.json records the environment,
+// and `evaluate` with the same obstacle options reproduces every grasp bit for bit.
+TEST(CliTest, PlanOnATableRecordsItAndEvaluateWithTheTableReproducesEachGrasp) {
+  TempDir dir;
+  const fs::path mug = dir / "mug.stl", out = dir / "out";
+  ASSERT_EQ(RunCommand(kCli + " make-object mug -o " + Quote(mug.string())).exit_code, 0);
+  const auto r = RunCommand(kCli + " plan " + Quote(mug.string()) + " --no-cache --mode full --top 5 --table -o " +
+                            Quote(out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream json_file(out / "grasps.json");
+  std::stringstream json;
+  json << json_file.rdbuf();
+  archive::GraspPlan plan;
+  archive::FromJson(json.str(), &plan);
+  ASSERT_TRUE(plan.has_environment());
+  EXPECT_EQ(plan.environment().source(), "table under the mesh");
+  EXPECT_EQ(plan.environment().hash().size(), 32u);
+  EXPECT_EQ(plan.environment().resolution(), 0.005);
+  ASSERT_GT(plan.grasps_size(), 0);
+  int differs_without = 0;
+  for (const auto& g : plan.grasps()) {
+    const auto& p = g.result().x_oh_start();
+    std::ostringstream pose;
+    pose << std::setprecision(17) << p.position().x() << "," << p.position().y() << "," << p.position().z();
+    for (double v : g.result().r_oh_start()) pose << "," << v;
+    std::ostringstream spread;
+    spread << std::setprecision(17) << g.result().spread() * 180.0 / M_PI;
+    const std::string evaluate =
+        kCli + " evaluate " + Quote(mug.string()) + " --json --pose " + pose.str() + " --spread-deg " + spread.str();
+    const auto with = RunCommand(evaluate + " --table");
+    ASSERT_EQ(with.exit_code, 0) << with.err;
+    archive::GraspResult alone;
+    archive::FromJson(with.out, &alone);
+    EXPECT_EQ(alone.epsilon(), g.epsilon()) << g.candidate();
+    // Every field the same (the plan also computed the volume, which evaluate does not
+    // without --volume).
+    archive::GraspResult planned = g.result();
+    planned.clear_volume();
+    planned.clear_has_volume();
+    EXPECT_TRUE(alone.SerializeAsString() == planned.SerializeAsString()) << g.candidate() << ": " << with.out;
+    const auto without = RunCommand(evaluate);
+    ASSERT_EQ(without.exit_code, 0) << without.err;
+    archive::GraspResult free;
+    archive::FromJson(without.out, &free);
+    differs_without += free.SerializeAsString() != planned.SerializeAsString() ? 1 : 0;
+  }
+  // The table is not decoration: some of these grasps close otherwise without it.
+  EXPECT_GT(differs_without, 0);
+}
+
 TEST(CliTest, InspectJsonIsTheArchiveSchema) {
   TempDir dir;
   const fs::path file = dir / "box.obj";

@@ -73,7 +73,7 @@ TEST(SweptBoxMeetsCube, TouchingIsNotMeeting) {
 class TableCulling : public ::testing::Test {
  protected:
   void SetUp() override {
-    hand_ = std::make_unique<hand::HandModel>(hand::HandModel::Load(hand::HandConfigPath("barrett")));
+    hand_ = std::make_shared<const hand::HandModel>(hand::HandModel::Load(hand::HandConfigPath("barrett")));
     Scene scene;
     Table table;  // top at z = 0 (a voxel boundary), 1 m square
     scene.table = table;
@@ -92,7 +92,7 @@ class TableCulling : public ::testing::Test {
     X.translation() = Eigen::Vector3d(0.0, 0.0, lowest_ + gap);
     return X;
   }
-  std::unique_ptr<hand::HandModel> hand_;
+  std::shared_ptr<const hand::HandModel> hand_;
   std::shared_ptr<octomap::OcTree> tree_;
   std::vector<double> preshape_;
   Eigen::Matrix3d down_;
@@ -100,7 +100,7 @@ class TableCulling : public ::testing::Test {
 };
 
 TEST_F(TableCulling, TheHandAboveTheTableIsClearThroughItBlocked) {
-  const Culler culler(tree_, Eigen::Isometry3d::Identity(), *hand_);
+  const Culler culler(tree_, Eigen::Isometry3d::Identity(), hand_);
   const Eigen::Vector3d down(0.0, 0.0, -1.0);
   EXPECT_EQ(culler.Check(Above(0.10), preshape_, down, 0.0), Blocked::kNone);
   EXPECT_EQ(culler.Check(Above(0.002), preshape_, down, 0.0), Blocked::kNone);
@@ -118,12 +118,13 @@ TEST_F(TableCulling, TheHandAboveTheTableIsClearThroughItBlocked) {
 
 TEST_F(TableCulling, ClearanceGrowsTheHand) {
   const Eigen::Vector3d down(0.0, 0.0, -1.0);
-  EXPECT_EQ(Culler(tree_, Eigen::Isometry3d::Identity(), *hand_, 0.0).Check(Above(0.004), preshape_, down, 0.0),
+  EXPECT_EQ(Culler(tree_, Eigen::Isometry3d::Identity(), hand_, 0.0).Check(Above(0.004), preshape_, down, 0.0),
             Blocked::kNone);
-  EXPECT_EQ(Culler(tree_, Eigen::Isometry3d::Identity(), *hand_, 0.01).Check(Above(0.004), preshape_, down, 0.0),
+  EXPECT_EQ(Culler(tree_, Eigen::Isometry3d::Identity(), hand_, 0.01).Check(Above(0.004), preshape_, down, 0.0),
             Blocked::kStart);
-  EXPECT_THROW(Culler(tree_, Eigen::Isometry3d::Identity(), *hand_, -0.01), std::invalid_argument);
-  EXPECT_THROW(Culler(nullptr, Eigen::Isometry3d::Identity(), *hand_), std::invalid_argument);
+  EXPECT_THROW(Culler(tree_, Eigen::Isometry3d::Identity(), hand_, -0.01), std::invalid_argument);
+  EXPECT_THROW(Culler(nullptr, Eigen::Isometry3d::Identity(), hand_), std::invalid_argument);
+  EXPECT_THROW(Culler(tree_, Eigen::Isometry3d::Identity(), nullptr), std::invalid_argument);
 }
 
 TEST_F(TableCulling, TheObjectPoseMovesTheHandWithIt) {
@@ -131,7 +132,7 @@ TEST_F(TableCulling, TheObjectPoseMovesTheHandWithIt) {
   // origin in O is 15 cm above the table in W.
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   X_WO.translation().z() = 0.2;
-  const Culler culler(tree_, X_WO, *hand_);
+  const Culler culler(tree_, X_WO, hand_);
   EXPECT_EQ(culler.Check(Above(-0.05), preshape_, Eigen::Vector3d(0, 0, -1), 0.0), Blocked::kNone);
   EXPECT_EQ(culler.Check(Above(-0.25), preshape_, Eigen::Vector3d(0, 0, -1), 0.0), Blocked::kStart);
 }

@@ -4,3 +4,5 @@ dtgrasp_add_test(NAME messages_test SOURCES messages_test.cpp
   LIBS dtgrasp::messages dtgrasp::objects)
 dtgrasp_add_test(NAME messages_dds_test SOURCES messages_dds_test.cpp
   LIBS dtgrasp::messages DDS)
+dtgrasp_add_test(NAME messages_environment_test SOURCES environment_test.cpp
+  LIBS dtgrasp::messages dtgrasp::environment dtgrasp::objects)

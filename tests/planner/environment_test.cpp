@@ -45,7 +45,8 @@ class PlanningWithObstacles : public ::testing::Test {
   // Config() with the scene's obstacles, culling and in the simulation.
   static PlannerConfig ConfigWith(const environment::Scene& scene) {
     PlannerConfig c = Config();
-    UseEnvironment(c, environment::MakeScene(scene, 0.005), Eigen::Isometry3d::Identity(), 0.0, *model_);
+    UseEnvironment(c, environment::MakeScene(scene, 0.005), Eigen::Isometry3d::Identity(), 0.0, hand_,
+                   SimulationRegion(*hand_, *tree_, c));
     return c;
   }
   static environment::Scene Bin() {
@@ -212,7 +213,8 @@ TEST_F(PlanningWithObstacles, InABinOnlyGraspsFromAboveAndTheBestIsPlanningThenD
 }
 
 TEST_F(PlanningWithObstacles, ObstaclesFarAwayChangeNothing) {
-  // A table 2 m below the mug and a box 2 m to its side.
+  // A table 2 m below the mug, a box 2 m to its side, and one 0.45 m off (within the
+  // region the simulation takes its obstacles from, but beyond any hand's reach).
   environment::Scene scene;
   environment::Table t;
   t.top_z = -2.0;
@@ -220,7 +222,11 @@ TEST_F(PlanningWithObstacles, ObstaclesFarAwayChangeNothing) {
   environment::PlacedMesh box{"box", objects::MakeBox(0.2, 0.2, 0.2, 1), Eigen::Isometry3d::Identity()};
   box.X_WM.translation() = Eigen::Vector3d(2.0, 0.0, 0.0);
   scene.clutter.push_back(box);
-  const PlanResult with = Plan(*model_, *tree_, ConfigWith(scene));
+  box.X_WM.translation() = Eigen::Vector3d(0.55, 0.0, 0.05);
+  scene.clutter.push_back(box);
+  const PlannerConfig config = ConfigWith(scene);
+  ASSERT_GT(config.simulation.obstacles->size(), 0u);  // the near box is in the simulation's obstacles
+  const PlanResult with = Plan(*model_, *tree_, config);
   const PlanResult without = Plan(*model_, *tree_, Config());
   EXPECT_EQ(with.stats.start_blocked + with.stats.approach_blocked, 0u);
   ASSERT_EQ(with.evaluations.size(), without.evaluations.size());

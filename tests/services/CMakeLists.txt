@@ -4,7 +4,7 @@ dtgrasp_add_test(NAME dds_config_test SOURCES dds_config_test.cpp LIBS dtgrasp::
 # The pipeline as real processes (services from the build tree) on the loopback
 # configuration, in a private network namespace when root.
 dtgrasp_add_test(NAME pipeline_processes_test SOURCES pipeline_processes_test.cpp
-  LIBS dtgrasp::messages dtgrasp::service dtgrasp::planner dtgrasp::objects DDS)
+  LIBS dtgrasp::messages dtgrasp::service dtgrasp::planner dtgrasp::environment dtgrasp::objects DDS)
 add_dependencies(pipeline_processes_test dtgrasp-decomposer dtgrasp-candidates dtgrasp-sim-worker dtgrasp-ranker)
 # Ten scenarios of real processes, about 4 minutes in all; the timeout only turns a
 # hang into a failure.

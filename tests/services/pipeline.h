@@ -18,6 +18,7 @@
 
 #include "fixture/fixture.h"
 #include "fixture/planned_scene.h"
+#include "messages/environment.h"
 #include "messages/job.h"
 #include "messages/results.h"
 #include "messages/work.h"
@@ -52,12 +53,15 @@ class Client {
         statuses_(participant_, topics_.job_status, transport::qos::StatusReader()),
         grasps_(participant_, topics_.grasp_set, transport::qos::State()),
         workers_(participant_, topics_.worker_status, transport::qos::Heartbeat()),
+        environments_(participant_, topics_.environment, transport::qos::Environments()),
         waitset_(participant_) {
     waitset_.Attach(statuses_);
     waitset_.Attach(grasps_);
   }
 
   void Submit(const messages::Job& job) { requests_.Write(messages::JobRequestOut(job).sample()); }
+  void Publish(const messages::Environment& e) { environments_.Write(messages::EnvironmentOut(e).sample()); }
+  void PublishRaw(const dtgrasp_msg_Environment& sample) { environments_.Write(sample); }
   /// Publishes a raw sample (for malformed requests).
   void SubmitRaw(const dtgrasp_msg_JobRequest& sample) { requests_.Write(sample); }
 
@@ -138,6 +142,7 @@ class Client {
   transport::Reader<dtgrasp_msg_JobStatus> statuses_;
   transport::Reader<dtgrasp_msg_GraspSet> grasps_;
   transport::Reader<dtgrasp_msg_WorkerStatus> workers_;
+  transport::Writer<dtgrasp_msg_Environment> environments_;
   transport::Waitset waitset_;
   std::map<std::string, messages::JobStatus> status_;
   std::map<std::string, messages::GraspSet> sets_;
@@ -152,8 +157,13 @@ class System {
   /// without a cache unless `cache` names one.
   explicit System(int domain, const TempDir& dir, std::vector<std::string> prefix = {}, const std::string& cache = "")
       : domain_(domain), dir_(dir), prefix_(std::move(prefix)) {
-    Add("decomposer", cache.empty() ? std::vector<std::string>{"--no-cache"} : std::vector<std::string>{"--cache", cache},
-        prefix_);
+    std::vector<std::string> decomposer = {"--environment-timeout", "5"};
+    if (cache.empty()) {
+      decomposer.push_back("--no-cache");
+    } else {
+      decomposer.insert(decomposer.end(), {"--cache", cache});
+    }
+    Add("decomposer", decomposer, prefix_);
     Add("candidates", {"--deadline", "3", "--deadline-per-candidate", "0.2", "--worker-timeout", "3"}, prefix_);
     Add("ranker", {"--results", (dir / "results").string()}, prefix_);
   }
@@ -211,11 +221,21 @@ inline messages::Job MakeJob(const std::string& id, const std::string& object, c
   return MakeJob(id, objects::MakeObject(object), object, config);
 }
 
-// The GraspSet against planner::Plan on the same mesh, tree and config in this process.
-inline void ExpectEqualsPlan(const messages::GraspSet& set, const std::string& object, const planner::PlannerConfig& config) {
+// The GraspSet against planner::Plan on the same mesh, tree and config in this process
+// (with `environment`, the config takes it as `dtgrasp plan --env` does).
+inline void ExpectEqualsPlan(const messages::GraspSet& set, const std::string& object, planner::PlannerConfig config,
+                             const messages::Environment* environment = nullptr) {
   const fixture::PlannedScene& scene = fixture::GetPlannedScene(object);
+  if (environment != nullptr) {
+    const auto& hand = scene.model->hand_ptr();
+    planner::UseEnvironment(config, environment->occupied, Eigen::Isometry3d::Identity(), 0.0, hand,
+                            planner::SimulationRegion(*hand, scene.tree, config));
+  }
   const planner::PlanResult plan = planner::Plan(*scene.model, scene.tree, config);
   EXPECT_EQ(set.state, messages::JobState::kDone);
+  EXPECT_EQ(set.stats.start_blocked, plan.stats.start_blocked);
+  EXPECT_EQ(set.stats.approach_blocked, plan.stats.approach_blocked);
+  EXPECT_EQ(set.stats.final_blocked, plan.stats.final_blocked);
   EXPECT_EQ(set.stats.generated, plan.stats.generated);
   EXPECT_EQ(set.stats.simulated, plan.stats.simulated);
   EXPECT_EQ(set.stats.force_closure, plan.stats.force_closure);
@@ -234,6 +254,10 @@ inline void ExpectEqualsPlan(const messages::GraspSet& set, const std::string& o
     EXPECT_EQ(a.result.X_OH.matrix(), b.result.X_OH.matrix()) << k;
     EXPECT_EQ(a.result.joint_values, b.result.joint_values) << k;
     EXPECT_EQ(a.result.contacts.size(), b.result.contacts.size()) << k;
+    EXPECT_EQ(a.result.approach_stopped, b.result.approach_stopped) << k;
+    for (std::size_t f = 0; f < a.result.fingers.size() && f < b.result.fingers.size(); ++f) {
+      EXPECT_EQ(a.result.fingers[f].touched_obstacle, b.result.fingers[f].touched_obstacle) << k << " finger " << f;
+    }
   }
 }
 

@@ -20,6 +20,8 @@
 #include "archive.pb.h"
 #include "archive/archive.h"
 #include "fixture/grasp_set.h"
+#include "environment/scene.h"
+#include "environment/voxelise.h"
 #include "pipeline.h"
 
 namespace dtgrasp::testing {
@@ -270,6 +272,62 @@ TEST_F(PipelineProcessesTest, BadRequestsFailNamingTheFieldAndTheNextJobSucceeds
     EXPECT_NE(failure.find(b.expected), std::string::npos) << failure;
   }
   ExpectABoxJobPlans(*client_, "good");
+  for (const char* service : {"decomposer", "candidates", "ranker"}) {
+    EXPECT_TRUE(system_->Service(service).running()) << service << " died";
+  }
+}
+
+// The mug on a table: the Environment published by the client, then jobs that name it.
+// The result equals `dtgrasp plan --table`'s (culling and obstacles in the simulation);
+// an environment that is corrupt, changed since, or never comes fails the job naming it.
+TEST_F(PipelineProcessesTest, AJobOnATableEqualsPlanWithTheTableAndBadEnvironmentsFailIt) {
+  system_->AddWorker("w1");
+  system_->AddWorker("w2");
+  environment::Scene scene;
+  scene.table = environment::TableUnder(fixture::GetPlannedScene("mug").model->mesh());
+  const messages::Environment table =
+      messages::MakeEnvironment("mug-table", "world", environment::MakeScene(scene, 0.005), service::NowMicros());
+  client_->Publish(table);
+  const planner::PlannerConfig config = Config(planner::Mode::kFull);
+  messages::Job job = MakeJob("on-table", "mug", config);
+  job.environment_id = table.environment_id;
+  job.environment_hash = table.hash;
+  client_->Submit(job);
+  std::string failure;
+  const auto set = client_->Wait("on-table", &failure);
+  ASSERT_TRUE(set) << failure;
+  EXPECT_GT(set->stats.start_blocked, 0u);
+  ExpectEqualsPlan(*set, "mug", config, &table);
+
+  // Another hash than the environment's bytes (as after a change): refused.
+  messages::Job changed = MakeJob("env-changed", "box", Config(planner::Mode::kGreedy));
+  changed.environment_id = table.environment_id;
+  changed.environment_hash = std::string(32, '0');
+  client_->Submit(changed);
+  EXPECT_FALSE(client_->Wait("env-changed", &failure, 60s));
+  EXPECT_NE(failure.find("hash"), std::string::npos) << failure;
+  // Bytes that are not an octree.
+  dtgrasp_msg_Environment corrupt{};
+  transport::SetString(corrupt.environment_id, "corrupt", "id");
+  corrupt.resolution = 0.005;
+  std::string junk = "# Octomap OcTree binary file\nid OcTree\nsize 5\nres 0.005\ndata\n\xff\xff\xff";
+  corrupt.octree._buffer = reinterpret_cast<std::uint8_t*>(junk.data());
+  corrupt.octree._length = corrupt.octree._maximum = static_cast<std::uint32_t>(junk.size());
+  client_->PublishRaw(corrupt);
+  messages::Job bad = MakeJob("env-corrupt", "box", Config(planner::Mode::kGreedy));
+  bad.environment_id = "corrupt";
+  bad.environment_hash = messages::OctreeHash(junk);
+  client_->Submit(bad);
+  EXPECT_FALSE(client_->Wait("env-corrupt", &failure, 60s));
+  EXPECT_NE(failure.find("not a valid octree"), std::string::npos) << failure;
+  // One that never comes (the decomposer waits 5 s in this test).
+  messages::Job missing = MakeJob("env-missing", "box", Config(planner::Mode::kGreedy));
+  missing.environment_id = "nowhere";
+  missing.environment_hash = table.hash;
+  client_->Submit(missing);
+  EXPECT_FALSE(client_->Wait("env-missing", &failure, 60s));
+  EXPECT_NE(failure.find("no Environment of that id came"), std::string::npos) << failure;
+  ExpectABoxJobPlans(*client_, "after-bad-environments");
   for (const char* service : {"decomposer", "candidates", "ranker"}) {
     EXPECT_TRUE(system_->Service(service).running()) << service << " died";
   }

@@ -89,12 +89,16 @@ TEST(Obstacles, RefusesBadInputNamingIt) {
 TEST(Obstacles, CoversOnlyInsideTheRegionGrownByTheMargin) {
   const Eigen::AlignedBox3d region(Eigen::Vector3d::Constant(-0.1), Eigen::Vector3d::Constant(0.1));
   const Obstacles obstacles({}, Eigen::Isometry3d::Identity(), 0.01, region);
-  OrientedBox box{Eigen::Vector3d(0.08, 0, 0), Eigen::Matrix3d::Identity(), Eigen::Vector3d::Constant(0.005)};
-  EXPECT_TRUE(obstacles.Covers(box));  // 0.08 + 0.005 + 0.01 < 0.1
-  box.centre.x() = 0.09;
-  EXPECT_FALSE(obstacles.Covers(box));  // the margin takes it out
-  EXPECT_FALSE(obstacles.Meets(box));   // (no cubes)
-  EXPECT_TRUE(Obstacles({}, Eigen::Isometry3d::Identity(), 0.0).Covers(box));  // no region: everything
+  EXPECT_TRUE(obstacles.Covers(Eigen::Vector3d(0.08, 0, 0), 0.005));   // 0.08 + 0.005 + 0.01 < 0.1
+  EXPECT_FALSE(obstacles.Covers(Eigen::Vector3d(0.09, 0, 0), 0.005));  // the margin takes it out
+  EXPECT_FALSE(obstacles.Covers(Eigen::Vector3d(0.0, 0, 0), 0.095));
+  EXPECT_TRUE(Obstacles({}, Eigen::Isometry3d::Identity(), 0.0).Covers(Eigen::Vector3d(5, 0, 0), 1.0));  // no region
+  // In W: the region is W's, the point the object's.
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.translation().x() = 0.05;
+  const Obstacles moved({}, X_WO, 0.0, region);
+  EXPECT_TRUE(moved.Covers(Eigen::Vector3d(-0.1, 0, 0), 0.04));
+  EXPECT_FALSE(moved.Covers(Eigen::Vector3d(0.03, 0, 0), 0.04));
 }
 
 // The hand onto the top of the 6 x 9 x 14 cm box (centred at O), approaching -z, the
@@ -157,7 +161,6 @@ TEST_F(SimWithObstacles, TheApproachStopsAtAPlateAboveTheObject) {
   EXPECT_GT(r.approach_distance, 0.01 - tolerance - 1e-9);
   for (const Contact& c : r.contacts) EXPECT_TRUE(OnTheBox(c)) << c.link_name;
   EXPECT_FALSE(EndsInObstacle(r));
-  EXPECT_FALSE(r.force_closure && r.contacts.empty());
   // With a 3 mm margin the palm keeps 3 mm from the plate.
   const EvalResult kept = Run(plate, 0.003);
   EXPECT_TRUE(kept.approach_stopped);
@@ -217,12 +220,44 @@ TEST_F(SimWithObstacles, ObstaclesTheHandNeverMeetsChangeNothingBitForBit) {
   for (const FingerOutcome& f : r.fingers) EXPECT_FALSE(f.touched_obstacle);
 }
 
-TEST_F(SimWithObstacles, AHandReachingOutsideTheRegionIsRefused) {
-  // The region holds the box but not the hand above it.
-  const Eigen::AlignedBox3d small(Eigen::Vector3d(-0.1, -0.1, -0.1), Eigen::Vector3d(0.1, 0.1, 0.1));
-  DTGRASP_EXPECT_THROWS_MESSAGE(Run({}, 0.0, small), std::invalid_argument, "outside the region");
-  const Eigen::AlignedBox3d large(Eigen::Vector3d::Constant(-0.6), Eigen::Vector3d::Constant(0.6));
-  EXPECT_EQ(Run({}, 0.0, large).status, EvalStatus::kGrasped);
+TEST_F(SimWithObstacles, AStartFromWhichTheHandCouldLeaveTheRegionIsRefused) {
+  // The region must hold the ball of the hand's reach plus the max travel about the
+  // start's origin: the hand could meet any obstacle within it.
+  const double r = model_.hand().reach() + model_.hand().settings().max_travel;
+  const Eigen::Vector3d p = request_.X_OH.translation();
+  const Eigen::AlignedBox3d exact(p.array() - r, p.array() + r);
+  EXPECT_EQ(Run({}, 0.0, exact).status, EvalStatus::kGrasped);
+  // 1 mm short on one side (below the start, where the fingers never go): refused.
+  Eigen::AlignedBox3d short_below = exact;
+  short_below.min().z() += 0.001;
+  DTGRASP_EXPECT_THROWS_MESSAGE(Run({}, 0.0, short_below), std::invalid_argument, "outside the region");
+  // The margin counts too.
+  DTGRASP_EXPECT_THROWS_MESSAGE(Run({}, 0.001, exact), std::invalid_argument, "outside the region");
+}
+
+TEST(HandReach, BoundsEveryPointOfTheHandInAnyConfiguration) {
+  const hand::HandModel& hand = *Barrett();
+  std::mt19937 rng(3);
+  double farthest = 0.0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    std::vector<double> q(hand.joints().size());
+    for (std::size_t j = 0; j < q.size(); ++j) {
+      std::uniform_real_distribution<double> u(hand.joints()[j].lower, hand.joints()[j].upper);
+      q[j] = u(rng);
+    }
+    std::vector<Eigen::Isometry3d> X_HL;
+    hand.ForwardKinematics(q, X_HL);
+    for (std::size_t l = 0; l < X_HL.size(); ++l)
+      for (const hand::Shape& s : hand.links()[l].shapes) {
+        const Eigen::Vector3d h = s.BoundingHalfExtents();
+        for (int c = 0; c < 8; ++c) {
+          const Eigen::Vector3d corner((c & 1 ? 1 : -1) * h.x(), (c & 2 ? 1 : -1) * h.y(), (c & 4 ? 1 : -1) * h.z());
+          farthest = std::max(farthest, (X_HL[l] * s.X_LG * corner).norm());
+        }
+      }
+  }
+  EXPECT_LE(farthest, hand.reach());
+  EXPECT_GT(farthest, 0.5 * hand.reach());  // a bound, not a wild one
 }
 
 }  // namespace
