@@ -42,7 +42,8 @@ void PrintResult(const messages::GraspSet& set, const messages::Job* job,
 }
 
 void WriteResult(PipelineClient& client, const std::string& dir, const messages::GraspSet& set,
-                 const messages::Job& job, const std::optional<messages::PlanRounds>& rounds, std::ostream& out) {
+                 const messages::Job& job, const std::optional<messages::PlanRounds>& rounds, std::ostream& out,
+                 std::shared_ptr<const octomap::OcTree> occupied) {
   const std::optional<messages::TreeMessage> tree = ReadTree(client, set.job_id);
   if (!tree) {
     throw std::runtime_error("job " + set.job_id + ": its decomposition tree is no longer published "
@@ -54,7 +55,12 @@ void WriteResult(PipelineClient& client, const std::string& dir, const messages:
   const planner::PlanResult result = PlanResultOf(set, job.config, rounds, job.stamp_us);
   const std::filesystem::path path = dir;
   const archive::PlanEnvironment environment = messages::PlanEnvironmentOf(job);
-  WritePlanFiles(path, model, tree->tree, job.config, result, input_hash, job.source,
+  planner::PlannerConfig config = job.config;
+  if (occupied && !job.environment_id.empty()) {  // for the scene's obstacles
+    planner::UseEnvironment(config, std::move(occupied), job.X_WO, job.clearance, hand,
+                            planner::SimulationRegion(*hand, tree->tree, config));
+  }
+  WritePlanFiles(path, model, tree->tree, config, result, input_hash, job.source,
                  job.environment_id.empty() ? nullptr : &environment);
   out << "wrote " << (path / "grasps.json").string() << ", grasps.pb and scene.glb (object, leaf "
       << "superquadrics, the hand at each grasp)\n";

@@ -4,9 +4,12 @@
 // pipeline publishes (the request's mesh and parameters, the tree, the rounds, the
 // GraspSet).
 
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <string>
+
+#include <octomap/OcTree.h>
 
 #include "messages/job.h"
 #include "messages/results.h"
@@ -28,10 +31,13 @@ void PrintResult(const messages::GraspSet& set, const messages::Job* job,
                  const std::optional<messages::PlanRounds>& rounds, std::ostream& out);
 
 /// Writes dir/grasps.json, grasps.pb and scene.glb as `plan -o` does, reading the job's
-/// tree from the pipeline; prints "wrote ...". Throws std::runtime_error when the tree is
-/// no longer published or a file cannot be written.
+/// tree from the pipeline; prints "wrote ...". `occupied`: the job's environment's octree
+/// when the caller has it (scene.glb then shows the occupied voxels, as plan's does).
+/// Throws std::runtime_error when the tree is no longer published or a file cannot be
+/// written.
 void WriteResult(PipelineClient& client, const std::string& dir, const messages::GraspSet& set,
-                 const messages::Job& job, const std::optional<messages::PlanRounds>& rounds, std::ostream& out);
+                 const messages::Job& job, const std::optional<messages::PlanRounds>& rounds, std::ostream& out,
+                 std::shared_ptr<const octomap::OcTree> occupied = nullptr);
 
 /// Copies the ranker's archive of the job (set.archive_path: grasps.json, grasps.pb, on
 /// the ranker's host) into dir; prints "wrote ...". Throws std::runtime_error when the

@@ -225,7 +225,10 @@ void RegisterSubmit(CLI::App& app) {
     CheckSucceeded(*set);
     const std::optional<messages::PlanRounds> rounds = ReadRounds(client, job.job_id);
     PrintResult(*set, &job, rounds, std::cout);
-    if (!opts->output.empty()) WriteResult(client, opts->output, *set, job, rounds, std::cout);
+    if (!opts->output.empty()) {
+      WriteResult(client, opts->output, *set, job, rounds, std::cout,
+                  environment ? environment->occupied : nullptr);
+    }
   });
 }
 

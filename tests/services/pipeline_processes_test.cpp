@@ -197,6 +197,9 @@ TEST_F(PipelineProcessesTest, ARestartedRankerRepublishesWhatItFinishedAndDoesNo
   const auto original_status = WaitForDone(*client_, id);
   ASSERT_TRUE(original_status);
   Process& ranker = system_->Service("ranker");
+  // The ranker logs "done" just after it publishes the status: wait for the line, or the
+  // kill can come between the two and the count below would miss it.
+  ASSERT_TRUE(WaitForLog(ranker, "job=" + id + " done: ")) << ranker.LogText();
   ranker.Restart();  // kill -9: the GraspSet it published is gone with its writer
   Client late(domain_);  // a fresh participant that joins after the restart
   const auto set = late.Wait(id, &failure);
