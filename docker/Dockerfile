@@ -43,6 +43,7 @@ RUN apt-get update \
       libconsole-bridge1.0 \
       libyaml-cpp0.7 \
       liboctomap1.9 \
+      libnlopt0 \
  && rm -rf /var/lib/apt/lists/*
 COPY --from=build /opt/dtgrasp /opt/dtgrasp
 # Fail the image build, not a container later, when a library is missing.

@@ -18,6 +18,10 @@
 //      (ε >= 0.1) grasp and to the tenth distinct stable grasp, within 1000 simulations.
 //      The tree's time includes candidate generation but not the decomposition (reported
 //      separately: it is made once per object and cached by the application).
+//   3. Tree + local refinement (planner/refine.h) at the same total budgets (refinement's
+//      simulations included: the rounds get 70%, refinement of the best 5 distinct grasps
+//      at most 20 each the rest): best ε and mean ε of the top 10 distinct grasps, and its
+//      ratio to the better of the two baselines on each object.
 //
 // Writes a CSV (long format: part,object,method,level,budget,metric,value) and, when
 // gnuplot is installed, a PNG of the two figures next to it (<csv stem>.png).
@@ -60,6 +64,8 @@ constexpr double kThreshold = 0.1;  // ε of a stable grasp (paper)
 constexpr double kStandoff = 0.08;  // m, the planner's default standoff
 constexpr int kTop = 10;
 constexpr std::size_t kMaxBudget = 1000;
+constexpr int kRefineTop = 5;                // grasps refined (part 3)
+constexpr std::size_t kRefinePerGrasp = 20;  // simulations per refined grasp at most
 
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
@@ -365,7 +371,7 @@ void Plot(const std::filesystem::path& png, const std::vector<std::string>& obje
   gp << "EOD\n$budget << EOD\n";
   for (std::size_t b = 0; b < budgets.size(); ++b) {
     gp << budgets[b];
-    for (const char* m : {"tree", "boxray", "random"}) gp << ' ' << mean10_by_method.at(m)[b];
+    for (const char* m : {"tree", "boxray", "random", "refine"}) gp << ' ' << mean10_by_method.at(m)[b];
     gp << '\n';
   }
   gp << "EOD\n";
@@ -379,7 +385,8 @@ void Plot(const std::filesystem::path& png, const std::vector<std::string>& obje
         "set xlabel 'simulations'\nset logscale x\nset xrange [*:*]\nset key bottom right\n"
         "plot $budget using 1:2 with linespoints lw 2 pt 7 title 'decomposition tree (full)', "
         "$budget using 1:3 with linespoints lw 2 pt 5 title 'box rays (OpenRAVE-style)', "
-        "$budget using 1:4 with linespoints lw 2 pt 9 title 'random directions to CoM'\n"
+        "$budget using 1:4 with linespoints lw 2 pt 9 title 'random directions to CoM', "
+        "$budget using 1:5 with linespoints lw 2 pt 11 title 'tree + refinement'\n"
         "unset multiplot\n";
   gp.close();
   const std::string cmd = "gnuplot '" + script.string() + "'";
@@ -448,7 +455,7 @@ int main(int argc, char** argv) {
   std::map<std::string, std::vector<std::vector<double>>> mean10;  // method -> object -> per budget
   std::map<std::string, std::vector<std::vector<double>>> best_eps, tenth_eps;
   std::map<std::string, std::vector<Milestones>> milestones;
-  std::ostringstream table1, table2, table3;
+  std::ostringstream table1, table2, table3, table4;
   char line[512];
 
   for (const Object& obj : objects) {
@@ -564,6 +571,34 @@ int main(int argc, char** argv) {
       random_gen = Seconds(t0, Clock::now());
       runs["random"] = Simulate(model, poses, max_budget, random_gen);
     }
+    // ---- 3. tree + refinement at the same total budgets
+    {
+      std::vector<double> per_budget_mean, per_budget_best;
+      for (long b : budgets) {
+        planner::PlannerConfig c = BaseConfig();
+        c.mode = planner::Mode::kFull;
+        c.max_simulations = static_cast<std::size_t>(b);
+        c.refine.top = kRefineTop;
+        c.refine.per_grasp = kRefinePerGrasp;
+        planner::PlanResult r;
+        PlanRun(model, tree, c, &r);
+        std::vector<double> eps;
+        for (const planner::Grasp& g : r.grasps) eps.push_back(g.epsilon);
+        per_budget_mean.push_back(MeanTop(eps));
+        per_budget_best.push_back(At(eps, 0));
+        const std::size_t n = r.stats.simulated + r.stats.refinement_simulations;
+        csv.Row("budget", obj.name, "refine", 0, b, "simulations", static_cast<double>(n));
+        csv.Row("budget", obj.name, "refine", 0, b, "refinement_simulations", static_cast<double>(r.stats.refinement_simulations));
+        csv.Row("budget", obj.name, "refine", 0, b, "best_eps", At(eps, 0));
+        csv.Row("budget", obj.name, "refine", 0, b, "mean_top10_eps", MeanTop(eps));
+        std::snprintf(line, sizeof line, "  %-7s %5ld %5zu | %.3f  %.3f  %.3f | refined %zu of %zu improved, %zu sims\n", "refine",
+                      b, n, At(eps, 0), At(eps, kTop - 1), MeanTop(eps), r.stats.refined_improved, r.stats.refined,
+                      r.stats.refinement_simulations);
+        table4 << obj.name << line;
+      }
+      mean10["refine"].push_back(per_budget_mean);
+      best_eps["refine"].push_back(per_budget_best);
+    }
     csv.Row("setup", obj.name, "boxray", 0, 0, "rays", static_cast<double>(rays));
     csv.Row("setup", obj.name, "boxray", 0, 0, "candidates", static_cast<double>(boxray_total));
     csv.Row("setup", obj.name, "tree", 0, 0, "candidates", static_cast<double>(full.stats.generated));
@@ -674,6 +709,28 @@ int main(int argc, char** argv) {
     std::printf("  to the 10th distinct stable grasp, tree/%s: simulations x%.2f, time x%.2f (geometric mean over %zu objects "
                 "both reached; only tree reached: %d, only %s: %d, neither: %d)\n",
                 base, GeoMean(f), GeoMean(t), f.size(), tree_only, base, base_only, neither);
+  }
+
+  std::printf("\n== 3. Tree + refinement (the best %d distinct grasps, at most %zu simulations each, 30%% of the budget) at equal total budgets\n",
+              kRefineTop, kRefinePerGrasp);
+  std::printf("object  method  budget  sims |  best  10th  mean10\n%s", table4.str().c_str());
+  for (std::size_t b = 0; b < budgets.size(); ++b) {
+    std::vector<double> vs_better, vs_tree;
+    int ahead = 0;
+    for (std::size_t o = 0; o < objects.size(); ++o) {
+      const double better = std::max(mean10["boxray"][o][b], mean10["random"][o][b]);
+      const double mine = mean10["refine"][o][b];
+      if (better > 0 && mine > 0) vs_better.push_back(mine / better);
+      if (mean10["tree"][o][b] > 0 && mine > 0) vs_tree.push_back(mine / mean10["tree"][o][b]);
+      ahead += mine >= better ? 1 : 0;
+    }
+    double avg = 0;
+    for (const auto& v : mean10["refine"]) avg += v[b];
+    mean_by_method["refine"].push_back(avg / static_cast<double>(objects.size()));
+    std::printf("  budget %5ld: mean10 tree+refine %.3f | ratio to the better baseline x%.2f (geometric mean over %zu objects), "
+                "ahead or level on %d of %zu | ratio to the tree alone x%.2f\n",
+                budgets[b], avg / static_cast<double>(objects.size()), GeoMean(vs_better), vs_better.size(), ahead,
+                objects.size(), GeoMean(vs_tree));
   }
 
   {

@@ -99,6 +99,7 @@ planner::Grasp FromProto(const PlannedGrasp& g, const std::string& where) {
   c.nhat_OA = Finite(FromProto(g.nhat_oa()), where + ".nhat_OA");
   c.approach_O = Finite(FromProto(g.approach_o()), where + ".approach_O");
   c.thumb_O = Finite(FromProto(g.thumb_o()), where + ".thumb_O");
+  c.refined = g.refined();
   c.X_OH = FromProto(g.result().x_oh_start(), where + ".result.X_OH_start");
   c.spread = Finite(g.result().spread(), where + ".result.spread");
   return out;
@@ -138,6 +139,10 @@ GraspPlan ToProto(const sim::SimModel& model, const superquadric::DecompositionT
   p->set_candidates_per_cell(config.candidates.candidates_per_cell);
   p->set_candidate_seed(config.candidates.seed);
   p->set_max_simulations(config.max_simulations);
+  p->set_refine_top(static_cast<std::uint32_t>(config.refine.top));
+  p->set_refine_per_grasp(config.refine.per_grasp);
+  p->set_refine_budget_share(config.refine.budget_share);
+  p->set_refine_algorithm(std::string(planner::ToString(config.refine.algorithm)));
   *out.mutable_tree() = ToProto(tree, out.input_hash(), config.decomposition);
   for (const planner::Grasp& g : result.grasps) {
     PlannedGrasp* pg = out.add_grasps();
@@ -153,6 +158,7 @@ GraspPlan ToProto(const sim::SimModel& model, const superquadric::DecompositionT
     ToProto(g.candidate.nhat_OA, pg->mutable_nhat_oa());
     ToProto(g.candidate.approach_O, pg->mutable_approach_o());
     ToProto(g.candidate.thumb_O, pg->mutable_thumb_o());
+    pg->set_refined(g.candidate.refined);
   }
   const planner::PlanStats& s = result.stats;
   PlanStats* ps = out.mutable_stats();
@@ -177,6 +183,9 @@ GraspPlan ToProto(const sim::SimModel& model, const superquadric::DecompositionT
   ps->set_start_blocked(static_cast<std::uint32_t>(s.start_blocked));
   ps->set_final_blocked(static_cast<std::uint32_t>(s.final_blocked));
   ps->set_approach_blocked(static_cast<std::uint32_t>(s.approach_blocked));
+  ps->set_refined(static_cast<std::uint32_t>(s.refined));
+  ps->set_refined_improved(static_cast<std::uint32_t>(s.refined_improved));
+  ps->set_refinement_simulations(static_cast<std::uint32_t>(s.refinement_simulations));
   return out;
 }
 
@@ -196,6 +205,9 @@ planner::PlanResult FromProto(const GraspPlan& plan) {
   s.greedy_stopped = ps.greedy_stopped();
   s.budget_reached = ps.budget_reached();
   s.threads = static_cast<int>(ps.threads());
+  s.refined = ps.refined();
+  s.refined_improved = ps.refined_improved();
+  s.refinement_simulations = ps.refinement_simulations();
   return out;
 }
 

@@ -85,6 +85,8 @@ struct Candidate {
   /// approach_O, thumb_axis_H to thumb_O (a proper rotation).
   Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();
   double spread = 0.0;  ///< rad
+  /// Made by refinement (planner/refine.h) from the candidate with this id, not generated.
+  bool refined = false;
 };
 
 /// The rotation R_OH taking the hand's approach axis (in H) to `approach_O` and its thumb

@@ -102,6 +102,7 @@ void PlannerConfig::Validate() const {
   }
   candidates.Validate();
   distinct.Validate();
+  refine.Validate();
   if (!math::kTopRange.Contains(top)) math::ThrowOutOfRange(kConfig, "top", top, math::kTopRange.ToString());
   if (!math::kFrictionMuRange.Contains(simulation.mu))
     math::ThrowOutOfRange(kConfig, "simulation.mu", simulation.mu, math::kFrictionMuRange.ToString());
@@ -419,10 +420,70 @@ void AddVolumes(const sim::SimModel& model, PlanResult& result, int threads) {
   AddVolumes(model, result, pool);
 }
 
+namespace {
+
+// The rounds' share of a total budget: all of it less what refinement keeps.
+PlannerConfig RoundsConfig(const PlannerConfig& config) {
+  PlannerConfig c = config;
+  if (config.max_simulations > 0 && config.refine.top > 0) {
+    const std::size_t wanted = static_cast<std::size_t>(config.refine.top) * config.refine.per_grasp;
+    const auto share =
+        static_cast<std::size_t>(std::floor(config.refine.budget_share * static_cast<double>(config.max_simulations)));
+    const std::size_t kept = std::min(wanted, share);
+    c.max_simulations = std::max<std::size_t>(1, config.max_simulations - std::min(kept, config.max_simulations - 1));
+  }
+  return c;
+}
+
+// Refines the best distinct grasps of `out` and ranks again with what improved.
+void Refine(const sim::SimModel& model, const PlannerConfig& config, internal::WorkerPool& pool,
+            const ProgressCallback& progress, PlanProgress report, PlanResult& out) {
+  const RefineConfig& rc = config.refine;
+  const std::size_t k = std::min(static_cast<std::size_t>(rc.top), out.grasps.size());
+  if (k == 0) return;
+  std::size_t budget = k * rc.per_grasp;
+  if (config.max_simulations > 0) budget = std::min(budget, config.max_simulations - std::min(config.max_simulations, out.stats.simulated));
+  std::vector<std::size_t> per(k);
+  for (std::size_t i = 0; i < k; ++i) per[i] = std::min(rc.per_grasp, budget / k + (i < budget % k ? 1 : 0));
+  std::vector<Refinement> refined(k);
+  std::mutex progress_mutex;
+  report.refining = true;
+  report.done = 0;
+  report.total = budget;
+  if (progress) progress(report);
+  pool.Run(k, [&](sim::SimData& data, std::size_t i) {
+    const Grasp& g = out.grasps[i];
+    refined[i] = RefineGrasp(g.candidate, g.result, per[i], rc, model.hand(), [&](const Candidate& c) {
+      sim::EvalResult r = EvaluateCandidate(model, data, c, config);
+      if (progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        ++report.done;
+        if (r.status == sim::EvalStatus::kGrasped && r.force_closure) report.best_epsilon = std::max(report.best_epsilon, r.epsilon);
+        progress(report);
+      }
+      return r;
+    });
+  });
+  std::vector<Evaluation> evaluations = std::move(out.evaluations);
+  PlanStats stats = std::move(out.stats);
+  for (const Refinement& r : refined) {
+    ++stats.refined;
+    stats.refinement_simulations += r.simulations;
+    if (!r.improved) continue;
+    ++stats.refined_improved;
+    stats.best_epsilon = std::max(stats.best_epsilon, r.result.epsilon);
+    evaluations.push_back({r.candidate, r.result});
+  }
+  out = RankAndCluster(std::move(evaluations), std::move(stats), config);
+}
+
+}  // namespace
+
 PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTree& tree,
                 const PlannerConfig& config, const ProgressCallback& progress) {
   const auto t_start = Clock::now();
-  Planning planning(tree, config, model.hand().settings());
+  const PlannerConfig rounds_config = RoundsConfig(config);
+  Planning planning(tree, rounds_config, model.hand().settings());
   const int threads = config.threads > 0
                           ? config.threads
                           : std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, kMaxThreads);
@@ -458,6 +519,7 @@ PlanResult Plan(const sim::SimModel& model, const superquadric::DecompositionTre
   PlanStats stats = planning.stats();
   stats.threads = threads;
   PlanResult out = RankAndCluster(planning.TakeEvaluations(), std::move(stats), config);
+  if (config.refine.top > 0) Refine(model, config, pool, progress, report, out);
   if (config.compute_volume) AddVolumes(model, out, pool);
   out.stats.seconds = Seconds(t_start, Clock::now());
   return out;

@@ -31,6 +31,7 @@
 #include "environment/culling.h"
 #include "planner/candidates.h"
 #include "planner/ranking.h"
+#include "planner/refine.h"
 #include "sim/sim.h"
 #include "superquadric/decomposition.h"
 
@@ -90,6 +91,10 @@ struct PlannerConfig {
   /// never ranked. The simulation sees the obstacles through simulation.obstacles (the
   /// hand stops at them); UseEnvironment sets both from one octree.
   std::shared_ptr<const environment::Culler> culler;
+  /// Local refinement of the best distinct grasps after the rounds (planner/refine.h);
+  /// refine.top = 0: none. Under max_simulations, refinement's simulations count against
+  /// it (the rounds get max_simulations minus RefineConfig's share).
+  RefineConfig refine;
 
   /// Throws std::invalid_argument naming the first field out of range, e.g.
   /// "PlannerConfig.threshold = -1 is out of range [0, inf)"; the nested configs name
@@ -180,6 +185,11 @@ struct PlanStats {
   double best_epsilon = 0.0;
   bool greedy_stopped = false;  ///< greedy reached the threshold before the last level
   bool budget_reached = false;  ///< max_simulations cut the plan short
+  /// Refinement (PlannerConfig::refine): grasps refined, of them improved, simulations
+  /// spent (not in `simulated`, which counts the rounds').
+  std::size_t refined = 0;
+  std::size_t refined_improved = 0;
+  std::size_t refinement_simulations = 0;
   int threads = 1;              ///< threads used
   double seconds = 0.0;         ///< wall time of Plan (not deterministic)
 };
@@ -203,6 +213,9 @@ struct PlanProgress {
   std::size_t total = 0;      ///< candidates of this round to simulate
   std::size_t simulated = 0;  ///< over all rounds so far
   double best_epsilon = 0.0;  ///< best ε so far, over all rounds
+  /// The refinement phase (after the rounds): done/total then count its simulations
+  /// against its budget.
+  bool refining = false;
 };
 
 /// Called at the start of each round and after every simulation. Calls never overlap

@@ -1,4 +1,4 @@
-// dtgrasp evaluate MESH --pose x,y,z,qw,qx,qy,qz [--spread-deg 60] [--units mm] [--json]
+// dtgrasp evaluate MESH --pose x,y,z,qw,qx,qy,qz [--spread-deg 60 | --spread RAD] [--units mm] [--json]
 //                  [--env SCENE.bt|.ot] [--object-pose x,y,z,qw,qx,qy,qz] [--table] [--clearance M]
 
 #include <algorithm>
@@ -31,6 +31,7 @@ struct EvaluateOptions {
   std::string units = "m";
   std::vector<double> pose;
   std::optional<double> spread_deg;  ///< unset: the hand's preset
+  std::optional<double> spread;      ///< rad, exact (grasps.json's result.spread)
   double mu = 1.0;
   std::string hand;
   bool volume = false;
@@ -103,7 +104,11 @@ void RegisterEvaluate(CLI::App& app) {
       ->required()
       ->delimiter(',')
       ->expected(7, 12);
-  cmd->add_option("--spread-deg", opts->spread_deg, "Spread of the fingers, degrees (default: the hand's preset, 60)");
+  CLI::Option* deg =
+      cmd->add_option("--spread-deg", opts->spread_deg, "Spread of the fingers, degrees (default: the hand's preset, 60)");
+  cmd->add_option("--spread", opts->spread,
+                  "Spread of the fingers, rad, exactly (grasps.json's result.spread, to reproduce a grasp bit for bit)")
+      ->excludes(deg);
   cmd->add_option("--units", opts->units, "Length unit of the mesh file (the pose is always in metres)")
       ->check(CLI::IsMember({"m", "cm", "mm", "in"}))
       ->default_val("m");
@@ -131,6 +136,7 @@ void RegisterEvaluate(CLI::App& app) {
     }
     request.obstacles = config.simulation.obstacles;
     if (opts->spread_deg) request.spread = SpreadFromDegrees(*opts->spread_deg, model.hand());
+    if (opts->spread) request.spread = *opts->spread;  // Evaluate checks the range, naming the value
     request.mu = opts->mu;
     request.compute_volume = opts->volume;
     sim::EvalResult result = sim::Evaluate(model, data, request);

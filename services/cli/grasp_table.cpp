@@ -75,6 +75,10 @@ void PrintGrasps(const planner::PlanStats& s, const std::vector<planner::Grasp>&
     out << "culled " << s.start_blocked + s.approach_blocked << " candidates before simulation (the environment): "
         << s.start_blocked << " start blocked, " << s.approach_blocked << " approach blocked\n";
   }
+  if (s.refined > 0) {
+    out << "refined the best " << s.refined << " distinct grasps in " << s.refinement_simulations
+        << " more simulations: " << s.refined_improved << " improved\n";
+  }
   if (s.flat_nodes > 0) {
     out << "note: " << s.flat_nodes << " planned nodes are flat parts (coplanar points), a thin box standing in "
         << "for their superquadric\n";
@@ -99,7 +103,8 @@ void PrintGrasps(const planner::PlanStats& s, const std::vector<planner::Grasp>&
         << g.node << "  " << std::left << std::setw(11) << g.id.ToString() << std::right << std::setw(9)
         << g.result.contacts.size() << "  (" << Fixed(p.x(), 4) << ", " << Fixed(p.y(), 4) << ", " << Fixed(p.z(), 4)
         << ")  (" << Fixed(z.x(), 2) << ", " << Fixed(z.y(), 2) << ", " << Fixed(z.z(), 2) << ")"
-        << (g.stable ? "" : "  below threshold") << "\n";
+        << (g.stable ? "" : "  below threshold") << (g.candidate.refined ? "  refined from " + g.id.ToString() : "")
+        << "\n";
   }
 }
 

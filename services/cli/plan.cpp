@@ -1,5 +1,6 @@
 // dtgrasp plan MESH [--units mm] [--leaves 6] [--mode greedy|full|level=K] [--threshold 0.1]
 //              [--top 10] [--threads N] [--budget N] [--max-candidates N] [--force] [-o DIR]
+//              [--refine K] [--refine-sims N] [--refine-algorithm sbplx|bobyqa|cobyla|neldermead]
 //              [--env SCENE.bt|.ot] [--object-pose x,y,z,qw,qx,qy,qz] [--table] [--clearance M]
 
 #include <algorithm>
@@ -38,6 +39,8 @@ struct PlanOptions {
   std::string hand;
   bool no_cache = false;
   int threads = 0;
+  planner::RefineConfig refine;
+  std::string refine_algorithm = "sbplx";
   EnvironmentOptions environment;
 };
 
@@ -48,6 +51,16 @@ void RegisterPlan(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("plan", "Plan stable grasps on a mesh: decompose, sample candidates on the tree, "
                                              "simulate, rank");
   AddPlannerOptions(cmd, &opts->planner);
+  cmd->add_option("--refine", opts->refine.top,
+                  "Refine the best K distinct grasps by a local search over their start poses (0: off)")
+      ->check(CLI::Range(0, 100))
+      ->default_val(opts->refine.top);
+  cmd->add_option("--refine-sims", opts->refine.per_grasp, "Simulations per refined grasp at most")
+      ->check(CLI::Range(1, 10000))
+      ->default_val(opts->refine.per_grasp);
+  cmd->add_option("--refine-algorithm", opts->refine_algorithm, "NLopt's local derivative-free algorithm")
+      ->check(CLI::IsMember({"sbplx", "bobyqa", "cobyla", "neldermead"}))
+      ->default_val(opts->refine_algorithm);
   cmd->add_option("--threads", opts->threads,
                   "Simulation threads (0: one per core), at most " + std::to_string(planner::kMaxThreads) +
                       "; results do not depend on it")
@@ -61,6 +74,8 @@ void RegisterPlan(CLI::App& app) {
   cmd->callback([opts]() {
     planner::PlannerConfig config = PlannerConfigOf(&opts->planner);
     config.threads = opts->threads;
+    config.refine = opts->refine;
+    config.refine.algorithm = planner::ParseRefineAlgorithm(opts->refine_algorithm);
     config.Validate();
     if (const unsigned cores = std::thread::hardware_concurrency();
         cores > 0 && static_cast<unsigned>(config.threads) > cores) {
@@ -89,8 +104,13 @@ void RegisterPlan(CLI::App& app) {
     const auto report = [&](const planner::PlanProgress& p) {
       const double rate = p.simulated / std::max(1e-9, progress.Seconds() - start);
       std::ostringstream s;
-      s << "level " << p.level << " (" << p.round << "/" << p.rounds << "): " << p.done << "/" << p.total
-        << " candidates, best ε " << Fixed(p.best_epsilon, 3) << ", " << Fixed(rate, 0) << " sim/s";
+      if (p.refining) {
+        s << "refining the best grasps: " << p.done << "/" << p.total << " simulations, best ε "
+          << Fixed(p.best_epsilon, 3);
+      } else {
+        s << "level " << p.level << " (" << p.round << "/" << p.rounds << "): " << p.done << "/" << p.total
+          << " candidates, best ε " << Fixed(p.best_epsilon, 3) << ", " << Fixed(rate, 0) << " sim/s";
+      }
       progress.Update(s.str());
     };
     planner::PlanResult result;

@@ -30,6 +30,15 @@ const std::string kCli = DTGRASP_CLI;
 
 std::size_t Lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
 
+// A planned grasp's start as evaluate takes it exactly: " --pose x,y,z,<R_OH_start row-major>".
+std::string PoseArgs(const archive::GraspResult& r) {
+  const auto& p = r.x_oh_start();
+  std::ostringstream pose;
+  pose << std::setprecision(17) << " --pose " << p.position().x() << "," << p.position().y() << "," << p.position().z();
+  for (double v : r.r_oh_start()) pose << "," << v;
+  return pose.str();
+}
+
 TEST(CliTest, HelpOnEverySubcommand) {
   const auto top = RunCommand(kCli + " --help");
   EXPECT_EQ(top.exit_code, 0);
@@ -155,14 +164,10 @@ TEST(CliTest, PlanOnATableRecordsItAndEvaluateWithTheTableReproducesEachGrasp) {
   ASSERT_GT(plan.grasps_size(), 0);
   int differs_without = 0;
   for (const auto& g : plan.grasps()) {
-    const auto& p = g.result().x_oh_start();
-    std::ostringstream pose;
-    pose << std::setprecision(17) << p.position().x() << "," << p.position().y() << "," << p.position().z();
-    for (double v : g.result().r_oh_start()) pose << "," << v;
     std::ostringstream spread;
-    spread << std::setprecision(17) << g.result().spread() * 180.0 / M_PI;
+    spread << std::setprecision(17) << g.result().spread();
     const std::string evaluate =
-        kCli + " evaluate " + Quote(mug.string()) + " --json --pose " + pose.str() + " --spread-deg " + spread.str();
+        kCli + " evaluate " + Quote(mug.string()) + " --json" + PoseArgs(g.result()) + " --spread " + spread.str();
     const auto with = RunCommand(evaluate + " --table");
     ASSERT_EQ(with.exit_code, 0) << with.err;
     archive::GraspResult alone;
@@ -318,14 +323,10 @@ TEST(CliTest, PlanWritesRankedGraspsThatEvaluateReproduces) {
     }
     // Re-evaluated alone from its start pose (the exact rotation matrix), every grasp
     // gives the same ε.
-    const auto& p = g.result().x_oh_start();
     ASSERT_EQ(g.result().r_oh_start_size(), 9);
-    std::ostringstream pose;
-    pose << std::setprecision(17) << p.position().x() << "," << p.position().y() << "," << p.position().z();
-    for (double r : g.result().r_oh_start()) pose << "," << r;
     std::ostringstream spread;
     spread << std::setprecision(17) << g.result().spread() * 180.0 / M_PI;
-    const auto e = RunCommand(kCli + " evaluate " + Quote(mesh.string()) + " --json --pose " + pose.str() +
+    const auto e = RunCommand(kCli + " evaluate " + Quote(mesh.string()) + " --json" + PoseArgs(g.result()) +
                               " --spread-deg " + spread.str());
     ASSERT_EQ(e.exit_code, 0) << e.err;
     archive::GraspResult alone;
@@ -340,6 +341,45 @@ TEST(CliTest, PlanWritesRankedGraspsThatEvaluateReproduces) {
   }
   std::ofstream(dir / "empty.obj") << "";
   EXPECT_EQ(RunCommand(kCli + " plan " + Quote((dir / "empty.obj").string())).exit_code, 1);
+}
+
+// plan --refine: refined grasps are marked, recorded in grasps.json, and each
+// re-evaluates alone (its own start pose and spread) to the same ε bit for bit.
+TEST(CliTest, PlanRefineMarksRefinedGraspsThatEvaluateReproduces) {
+  TempDir dir;
+  const fs::path mesh = dir / "mug.stl", out = dir / "plan";
+  ASSERT_EQ(RunCommand(kCli + " make-object mug -o " + Quote(mesh.string())).exit_code, 0);
+  const auto r = RunCommand(kCli + " plan " + Quote(mesh.string()) +
+                            " --mode level=2 --top 5 --refine 3 --refine-sims 12 --no-cache -o " + Quote(out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("refined the best 3 distinct grasps"), std::string::npos) << r.out;
+  std::ifstream json_file(out / "grasps.json");
+  std::stringstream json;
+  json << json_file.rdbuf();
+  archive::GraspPlan plan;
+  archive::FromJson(json.str(), &plan);
+  EXPECT_EQ(plan.params().refine_top(), 3u);
+  EXPECT_EQ(plan.params().refine_algorithm(), "sbplx");
+  EXPECT_EQ(plan.stats().refined(), 3u);
+  EXPECT_LE(plan.stats().refinement_simulations(), 36u);
+  int refined = 0;
+  for (const auto& g : plan.grasps()) {
+    if (!g.refined()) continue;
+    ++refined;
+    EXPECT_NE(r.out.find("refined from " + g.candidate()), std::string::npos) << g.candidate();
+    std::ostringstream spread;
+    spread << std::setprecision(17) << g.result().spread();
+    const auto e = RunCommand(kCli + " evaluate " + Quote(mesh.string()) + " --json" + PoseArgs(g.result()) +
+                              " --spread " + spread.str());
+    ASSERT_EQ(e.exit_code, 0) << e.err;
+    archive::GraspResult alone;
+    archive::FromJson(e.out, &alone);
+    EXPECT_EQ(alone.epsilon(), g.epsilon()) << g.candidate();
+    EXPECT_EQ(alone.spread(), g.result().spread()) << g.candidate();
+  }
+  EXPECT_EQ(static_cast<std::uint32_t>(refined) > 0, plan.stats().refined_improved() > 0);
+  const auto bad = RunCommand(kCli + " plan " + Quote(mesh.string()) + " --no-cache --refine-algorithm newton");
+  EXPECT_NE(bad.exit_code, 0);
 }
 
 // The pipeline commands check their arguments, the mesh and the config before they touch

@@ -3,3 +3,4 @@ dtgrasp_add_test(NAME planner_ranking_test SOURCES ranking_test.cpp LIBS dtgrasp
 dtgrasp_add_test(NAME planner_test SOURCES planner_test.cpp LIBS dtgrasp::planner dtgrasp::objects)
 dtgrasp_add_test(NAME planner_worker_pool_test SOURCES worker_pool_test.cpp LIBS dtgrasp::planner dtgrasp::objects)
 dtgrasp_add_test(NAME planner_environment_test SOURCES environment_test.cpp LIBS dtgrasp::planner dtgrasp::environment dtgrasp::objects)
+dtgrasp_add_test(NAME planner_refine_test SOURCES refine_test.cpp LIBS dtgrasp::planner dtgrasp::objects)
