@@ -19,14 +19,15 @@
 //      The tree's time includes candidate generation but not the decomposition (reported
 //      separately: it is made once per object and cached by the application).
 //   3. Tree + local refinement (planner/refine.h) at the same total budgets (refinement's
-//      simulations included: the rounds get 70%, refinement of the best 5 distinct grasps
-//      at most 20 each the rest): best ε and mean ε of the top 10 distinct grasps, and its
-//      ratio to the better of the two baselines on each object.
+//      simulations included; by default the rounds get 50%, refinement of the best 10
+//      distinct grasps at most 40 each the rest): best ε and mean ε of the top 10 distinct
+//      grasps, and its ratio to the better of the two baselines on each object.
 //
 // Writes a CSV (long format: part,object,method,level,budget,metric,value) and, when
 // gnuplot is installed, a PNG of the two figures next to it (<csv stem>.png).
 //
-// Usage: planner_bench [--quick] [csv_path (default ./planner_bench.csv)]
+// Usage: planner_bench [--quick] [--refine-top K] [--refine-sims N] [--refine-share S]
+//                      [--refine-algorithm sbplx|bobyqa|cobyla|neldermead] [csv_path]
 
 #include <algorithm>
 #include <chrono>
@@ -64,8 +65,11 @@ constexpr double kThreshold = 0.1;  // ε of a stable grasp (paper)
 constexpr double kStandoff = 0.08;  // m, the planner's default standoff
 constexpr int kTop = 10;
 constexpr std::size_t kMaxBudget = 1000;
-constexpr int kRefineTop = 5;                // grasps refined (part 3)
-constexpr std::size_t kRefinePerGrasp = 20;  // simulations per refined grasp at most
+// Part 3's refinement (--refine-top, --refine-sims, --refine-share, --refine-algorithm).
+int g_refine_top = 10;
+std::size_t g_refine_per_grasp = 40;
+double g_refine_share = 0.5;
+std::string g_refine_algorithm = "sbplx";
 
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
@@ -405,8 +409,17 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     if (a == "--quick")
       quick = true;
+    else if (a == "--refine-top" && i + 1 < argc)
+      g_refine_top = std::atoi(argv[++i]);
+    else if (a == "--refine-sims" && i + 1 < argc)
+      g_refine_per_grasp = static_cast<std::size_t>(std::atol(argv[++i]));
+    else if (a == "--refine-share" && i + 1 < argc)
+      g_refine_share = std::atof(argv[++i]);
+    else if (a == "--refine-algorithm" && i + 1 < argc)
+      g_refine_algorithm = argv[++i];
     else if (a == "-h" || a == "--help") {
-      std::printf("usage: planner_bench [--quick] [csv_path (default ./planner_bench.csv)]\n");
+      std::printf("usage: planner_bench [--quick] [--refine-top K] [--refine-sims N] [--refine-share S] "
+                  "[--refine-algorithm A] [csv_path (default ./planner_bench.csv)]\n");
       return 0;
     } else
       csv_path = a;
@@ -578,8 +591,10 @@ int main(int argc, char** argv) {
         planner::PlannerConfig c = BaseConfig();
         c.mode = planner::Mode::kFull;
         c.max_simulations = static_cast<std::size_t>(b);
-        c.refine.top = kRefineTop;
-        c.refine.per_grasp = kRefinePerGrasp;
+        c.refine.top = g_refine_top;
+        c.refine.per_grasp = g_refine_per_grasp;
+        c.refine.budget_share = g_refine_share;
+        c.refine.algorithm = planner::ParseRefineAlgorithm(g_refine_algorithm);
         planner::PlanResult r;
         PlanRun(model, tree, c, &r);
         std::vector<double> eps;
@@ -711,8 +726,8 @@ int main(int argc, char** argv) {
                 base, GeoMean(f), GeoMean(t), f.size(), tree_only, base, base_only, neither);
   }
 
-  std::printf("\n== 3. Tree + refinement (the best %d distinct grasps, at most %zu simulations each, 30%% of the budget) at equal total budgets\n",
-              kRefineTop, kRefinePerGrasp);
+  std::printf("\n== 3. Tree + refinement (%s: the best %d distinct grasps, at most %zu simulations each, %.0f%% of the budget) at equal total budgets\n",
+              g_refine_algorithm.c_str(), g_refine_top, g_refine_per_grasp, 100.0 * g_refine_share);
   std::printf("object  method  budget  sims |  best  10th  mean10\n%s", table4.str().c_str());
   for (std::size_t b = 0; b < budgets.size(); ++b) {
     std::vector<double> vs_better, vs_tree;

@@ -34,12 +34,13 @@ RefineAlgorithm ParseRefineAlgorithm(std::string_view text);
 struct RefineConfig {
   /// Distinct grasps refined, best first, [0, 100]; 0: no refinement.
   int top = 0;
-  /// Simulations per refined grasp at most, [1, 10000].
-  std::size_t per_grasp = 20;
+  /// Simulations per refined grasp at most, [1, 10000]. (40 and 0.5 below: the best of
+  /// planner_bench's sweep, bench/planner.)
+  std::size_t per_grasp = 40;
   /// Under a total simulation budget (PlannerConfig::max_simulations), the share of it
   /// kept for refinement at most, [0, 1]: the planning rounds get the rest, and
   /// refinement what they leave (at most top x per_grasp).
-  double budget_share = 0.3;
+  double budget_share = 0.5;
   RefineAlgorithm algorithm = RefineAlgorithm::kSbplx;
   /// The search's first steps (one unit of each normalised variable), and its bounds
   /// (`bound` units either way): position across and along the approach (m), roll and

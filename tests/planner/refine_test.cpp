@@ -138,10 +138,12 @@ TEST(PlanWithRefinement, ATotalBudgetCountsTheRefinementToo) {
   const fixture::PlannedScene& scene = fixture::GetPlannedScene("mug");
   for (std::size_t budget : {40u, 100u, 300u}) {
     SCOPED_TRACE(budget);
-    const PlanResult r = Plan(*scene.model, scene.tree, Config(5, budget));
+    const PlannerConfig config = Config(5, budget);
+    const PlanResult r = Plan(*scene.model, scene.tree, config);
     EXPECT_LE(r.stats.simulated + r.stats.refinement_simulations, budget);
-    // The rounds leave refinement its share (30%, at most 5 x 15).
-    EXPECT_LE(r.stats.simulated, budget - std::min<std::size_t>(75, budget * 3 / 10));
+    // The rounds leave refinement its share (at most 5 x 15).
+    const auto share = static_cast<std::size_t>(std::floor(config.refine.budget_share * static_cast<double>(budget)));
+    EXPECT_LE(r.stats.simulated, budget - std::min<std::size_t>(75, share));
     EXPECT_GT(r.stats.refinement_simulations, 0u);
   }
 }
