@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -209,7 +210,14 @@ Eigen::AlignedBox3d SimulationRegion(const hand::HandModel& hand, const superqua
     region.extend(sq.X_OS.translation() + half);
   }
   if (region.isEmpty()) throw std::invalid_argument("SimulationRegion: the tree has no nodes");
-  const double grow = config.candidates.standoff + ReachRadius(hand, config);
+  double grow = config.candidates.standoff + ReachRadius(hand, config);
+  // Refinement moves a start off its candidate's: across the approach by up to
+  // bound x step_position on each of two axes, backed off by bound x step_standoff (its
+  // tilt turns the start about A, keeping the distance).
+  if (config.refine.top > 0) {
+    const RefineConfig& r = config.refine;
+    grow += r.bound * (std::sqrt(2.0) * r.step_position + r.step_standoff);
+  }
   return Eigen::AlignedBox3d(region.min().array() - grow, region.max().array() + grow);
 }
 
@@ -454,7 +462,16 @@ void Refine(const sim::SimModel& model, const PlannerConfig& config, internal::W
   pool.Run(k, [&](sim::SimData& data, std::size_t i) {
     const Grasp& g = out.grasps[i];
     refined[i] = RefineGrasp(g.candidate, g.result, per[i], rc, model.hand(), [&](const Candidate& c) {
-      sim::EvalResult r = EvaluateCandidate(model, data, c, config);
+      // Culled as the rounds' candidates are: a start the environment blocks is not
+      // simulated (the attempt counts against the budget) and scores as no grasp.
+      sim::EvalResult r;
+      if (config.culler && CullCandidate(*config.culler, c) != environment::Blocked::kNone) {
+        r.status = sim::EvalStatus::kStartInCollision;
+        r.start_blocked = true;
+        r.X_OH = c.X_OH;
+      } else {
+        r = EvaluateCandidate(model, data, c, config);
+      }
       if (progress) {
         std::lock_guard<std::mutex> lock(progress_mutex);
         ++report.done;

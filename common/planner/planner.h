@@ -259,7 +259,8 @@ void UseEnvironment(PlannerConfig& config, std::shared_ptr<const octomap::OcTree
 
 /// The box (in O) that every simulation of the tree's candidates stays in: each node's
 /// superquadric's bounding box (its approach points lie on it), grown by the standoff
-/// (the start poses) and by ReachRegion's radius.
+/// (the start poses), by ReachRegion's radius and, with refinement on, by the farthest
+/// refinement moves a start.
 Eigen::AlignedBox3d SimulationRegion(const hand::HandModel& hand, const superquadric::DecompositionTree& tree,
                                      const PlannerConfig& config);
 

@@ -80,8 +80,13 @@ Candidate RefinedCandidate(const Candidate& from, const double* x, const RefineC
   for (int i = 0; i < kRefineVariables; ++i) zero = zero && x[i] == 0.0;
   if (zero) return c;
   const Eigen::Matrix3d R0 = from.X_OH.linear();
-  const Eigen::Vector3d u = R0.col(0), v = R0.col(1);
+  // Two axes across the approach: the hand's x (its y when x is the approach) made
+  // orthogonal to it, and approach x that (the Barrett: x_H and y_H).
   const Eigen::Vector3d& a = from.approach_O;
+  const Eigen::Vector3d& a_H = hand.settings().approach_axis_H;
+  const Eigen::Vector3d x_H = std::abs(a_H.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d u = (R0 * (x_H - x_H.dot(a_H) * a_H)).normalized();
+  const Eigen::Vector3d v = a.cross(u);
   const Eigen::Matrix3d roll(Eigen::AngleAxisd(x[3] * config.step_roll_deg * kDeg, a));
   const Eigen::Matrix3d tilt(Eigen::AngleAxisd(x[4] * config.step_tilt_deg * kDeg, u) *
                              Eigen::AngleAxisd(x[5] * config.step_tilt_deg * kDeg, v));

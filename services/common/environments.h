@@ -25,15 +25,19 @@ class EnvironmentStore {
   void AttachTo(transport::Waitset& waitset) { waitset.Attach(reader_); }
 
   /// Takes what arrived: each sample decoded and held by its id (a newer one replaces
-  /// it); one that does not decode is remembered with its reason; a disposed one dropped.
+  /// it); one that does not decode is remembered with its reason. One that is disposed,
+  /// or that no writer serves any more (the decomposer unregisters an environment once no
+  /// live job names it, and its submitter has gone), is dropped: memory stays bounded by
+  /// the environments in use.
   void Drain() {
     for (auto loan = reader_.Take(1); !loan.empty(); loan = reader_.Take(1)) {
       const std::string id(transport::GetString(loan[0].environment_id));
       if (!loan.info(0).valid_data) {
-        if (loan.info(0).instance_state == DDS_IST_NOT_ALIVE_DISPOSED) {
-          held_.erase(id);
-          bad_.erase(id);
+        const dds_instance_state_t state = loan.info(0).instance_state;
+        if ((state == DDS_IST_NOT_ALIVE_DISPOSED || state == DDS_IST_NOT_ALIVE_NO_WRITERS) && held_.erase(id) > 0) {
+          Log(service_, "", "environment '" + id + "' dropped: no longer published");
         }
+        bad_.erase(id);
         continue;
       }
       if (const auto it = held_.find(id); it != held_.end() && it->second.stamp_us == loan[0].stamp_us) continue;

@@ -99,6 +99,8 @@ class Decomposer {
         if (!loan.info(i).valid_data) continue;
         if (!messages::Final(loan[i].state)) continue;
         const std::string id(transport::GetString(loan[i].job_id));
+        // A job cancelled (or failed elsewhere) while it waits for its environment.
+        if (waiting_.erase(id) > 0) service::Log(kName, id, "no longer waiting for its environment: the job is final");
         if (republished_.erase(id) == 0) continue;
         dtgrasp_msg_JobRequest key{};
         transport::SetString(key.job_id, id, "JobRequest.job_id");
@@ -183,7 +185,15 @@ class Decomposer {
     if (env != nullptr) {
       auto& held = environment_jobs_[env->environment_id];
       if (held.hash != env->hash) {
-        environment_out_.Write(messages::EnvironmentOut(*env).sample());
+        try {
+          environment_out_.Write(messages::EnvironmentOut(*env).sample());
+        } catch (const std::exception& e) {  // e.g. a reader that stays behind for 10 s
+          service::Log(kName, id, std::string("environment not republished: ") + e.what());
+          service::PublishStatus(status_, id, messages::JobState::kFailed,
+                                 "environment '" + env->environment_id + "' could not be republished: " + e.what());
+          if (held.jobs.empty()) environment_jobs_.erase(env->environment_id);
+          return;
+        }
         held.hash = env->hash;
         service::Log(kName, "", "environment '" + env->environment_id + "' republished");
       }

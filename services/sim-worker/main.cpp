@@ -20,6 +20,7 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -133,7 +134,8 @@ class SimWorker {
   bool Step() {
     for (auto it = queue_.begin(); it != queue_.end(); ++it) {
       const auto job = jobs_.find(it->work.job_id);
-      if (job != jobs_.end() && !job->second.environment_id.empty()) {
+      if (job != jobs_.end() && !job->second.environment_id.empty() &&
+          !(model_.job == job->first && model_.environment)) {
         std::string problem;
         if (environments_.For(job->second, &problem) == nullptr) {
           if (problem.empty()) continue;  // not come yet
@@ -166,8 +168,8 @@ class SimWorker {
       const auto job = jobs_.find(q.work.job_id);
       if (job == jobs_.end()) continue;
       std::string problem;
-      if (job->second.environment_id.empty() || environments_.For(job->second, &problem) != nullptr ||
-          !problem.empty()) {
+      if (job->second.environment_id.empty() || (model_.job == job->first && model_.environment) ||
+          environments_.For(job->second, &problem) != nullptr || !problem.empty()) {
         return true;
       }
     }
@@ -213,6 +215,9 @@ class SimWorker {
     // Where the simulation's obstacles were taken from (in O): grown to hold each batch's
     // start poses (planner::ReachRegion); the results do not depend on it.
     Eigen::AlignedBox3d region;
+    // The job's environment, kept while the job runs here (the topic's instance may go
+    // when its writers do).
+    std::optional<messages::Environment> environment;
   };
 
   void Forget(const std::string& id, const std::string& why) {
@@ -284,7 +289,9 @@ class SimWorker {
     if (needed.isEmpty() || (model_.config.culler && model_.region.contains(needed))) return;
     std::string problem;
     const messages::Environment* env = environments_.For(job, &problem);
+    if (env == nullptr && model_.environment) env = &*model_.environment;
     if (env == nullptr) throw std::runtime_error(problem.empty() ? "its environment is not held" : problem);
+    if (!model_.environment) model_.environment = *env;
     model_.region = needed.extend(model_.region);
     model_.region = Eigen::AlignedBox3d(model_.region.min().array() - 0.25, model_.region.max().array() + 0.25);
     model_.config = job.config;

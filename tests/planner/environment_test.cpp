@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "environment/culling.h"
+#include "fixture/fixture.h"
 #include "environment/scene.h"
 #include "hand/hand_model.h"
 #include "objects/procedural.h"
@@ -43,9 +44,10 @@ class PlanningWithObstacles : public ::testing::Test {
     return c;
   }
   // Config() with the scene's obstacles, culling and in the simulation.
-  static PlannerConfig ConfigWith(const environment::Scene& scene) {
+  static PlannerConfig ConfigWith(const environment::Scene& scene, double clearance = 0.0, int refine = 0) {
     PlannerConfig c = Config();
-    UseEnvironment(c, environment::MakeScene(scene, 0.005), Eigen::Isometry3d::Identity(), 0.0, hand_,
+    c.refine.top = refine;
+    UseEnvironment(c, environment::MakeScene(scene, 0.005), Eigen::Isometry3d::Identity(), clearance, hand_,
                    SimulationRegion(*hand_, *tree_, c));
     return c;
   }
@@ -210,6 +212,40 @@ TEST_F(PlanningWithObstacles, InABinOnlyGraspsFromAboveAndTheBestIsPlanningThenD
     EXPECT_EQ(discarded.grasps[i].id, culled.grasps[i].id) << i;
     EXPECT_EQ(discarded.grasps[i].epsilon, culled.grasps[i].epsilon) << i;
   }
+}
+
+// Refinement moves starts off their candidates': the obstacles' region holds them (with a
+// large clearance nothing else leaves room for a start backed off), and a refined start
+// is culled as the rounds' are.
+TEST_F(PlanningWithObstacles, RefinementStaysInTheObstaclesRegionAndIsCulled) {
+  // A box 0.45 m to the side: in the region, beyond every hand.
+  environment::Scene scene;
+  environment::PlacedMesh box{"box", objects::MakeBox(0.2, 0.2, 0.2, 1), Eigen::Isometry3d::Identity()};
+  box.X_WM.translation() = Eigen::Vector3d(0.55, 0.0, 0.05);
+  scene.clutter.push_back(box);
+  const PlannerConfig config = ConfigWith(scene, 0.04, 5);
+  const PlanResult r = Plan(*model_, *tree_, config);
+  EXPECT_GT(r.stats.refinement_simulations, 0u);
+  EXPECT_GT(r.stats.refined_improved, 0u);
+  for (const Grasp& g : r.grasps) {
+    if (!g.candidate.refined) continue;
+    EXPECT_EQ(CullCandidate(*config.culler, g.candidate), environment::Blocked::kNone) << g.id.ToString();
+  }
+  // Every start refinement can reach (each variable at its bound) is covered; the region
+  // taken without room for refinement leaves some out.
+  PlannerConfig tight = ConfigWith(scene, 0.04, 0);
+  std::vector<int> nodes(tree_->nodes.size());
+  for (std::size_t i = 0; i < nodes.size(); ++i) nodes[i] = static_cast<int>(i);
+  const double b = config.refine.bound;
+  const double extreme[kRefineVariables] = {b, b, b, 0, 0, 0, 0};
+  const double radius = hand_->reach() + hand_->settings().max_travel;
+  std::size_t outside_tight = 0;
+  for (const Candidate& c : NodeCandidates(*tree_, nodes, hand_->settings(), config.candidates)) {
+    const Candidate moved = RefinedCandidate(c, extreme, config.refine, *hand_);
+    EXPECT_TRUE(config.simulation.obstacles->Covers(moved.X_OH.translation(), radius)) << c.id.ToString();
+    outside_tight += tight.simulation.obstacles->Covers(moved.X_OH.translation(), radius) ? 0 : 1;
+  }
+  EXPECT_GT(outside_tight, 0u);
 }
 
 TEST_F(PlanningWithObstacles, ObstaclesFarAwayChangeNothing) {

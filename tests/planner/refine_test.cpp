@@ -81,7 +81,9 @@ TEST(RefineGrasp, NeverWorseAndWithinItsBudgetExactly) {
       ASSERT_TRUE(r.result.force_closure);
       EXPECT_GE(r.result.epsilon, g.epsilon) << "budget " << budget << ", grasp " << i;
       EXPECT_EQ(r.improved, r.result.epsilon > g.epsilon);
-      if (budget == 0) EXPECT_EQ(r.simulations, 0u);
+      if (budget == 0) {
+        EXPECT_EQ(r.simulations, 0u);
+      }
       if (r.improved) {
         // What it found is what that candidate simulates to.
         testing::ExpectBitwiseEqual(EvaluateCandidate(*scene.model, data, r.candidate, config), r.result);
