@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "environment/voxelise.h"
+
 namespace dtgrasp::environment {
 
 const char* ToString(Blocked b) {
@@ -53,16 +55,9 @@ bool Culler::Meets(const OrientedBox& box, const Eigen::Vector3d& sweep) const {
   const Eigen::Vector3d reach = box.R.cwiseAbs() * box.half;
   const Eigen::Vector3d lo = (box.centre - reach).cwiseMin(box.centre + sweep - reach);
   const Eigen::Vector3d hi = (box.centre + reach).cwiseMax(box.centre + sweep + reach);
-  const auto point = [](const Eigen::Vector3d& p) {
-    return octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
-  };
-  const octomap::OcTree& tree = *occupied_;
-  for (auto it = tree.begin_leafs_bbx(point(lo), point(hi)), end = tree.end_leafs_bbx(); it != end; ++it) {
-    if (!tree.isNodeOccupied(*it)) continue;
-    const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
-    if (SweptBoxMeetsCube(box, sweep, c, 0.5 * it.getSize())) return true;
-  }
-  return false;
+  return !ForEachOccupiedLeaf(*occupied_, Eigen::AlignedBox3d(lo, hi), [&](const Eigen::Vector3d& c, double half) {
+    return !SweptBoxMeetsCube(box, sweep, c, half);  // stop at the first that it meets
+  });
 }
 
 Blocked Culler::Check(const Eigen::Isometry3d& X_OH, const std::vector<double>& joint_values,
@@ -94,13 +89,10 @@ std::shared_ptr<const sim::Obstacles> SimulationObstacles(const octomap::OcTree&
   Eigen::AlignedBox3d region_W;
   for (int k = 0; k < 8; ++k) region_W.extend(X_WO * region_O.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k)));
   std::vector<sim::Obstacles::Cube> cubes;
-  const auto point = [](const Eigen::Vector3d& p) {
-    return octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
-  };
-  for (auto it = occupied.begin_leafs_bbx(point(region_W.min()), point(region_W.max())), end = occupied.end_leafs_bbx();
-       it != end; ++it) {
-    if (occupied.isNodeOccupied(*it)) cubes.push_back({Eigen::Vector3d(it.getX(), it.getY(), it.getZ()), 0.5 * it.getSize()});
-  }
+  ForEachOccupiedLeaf(occupied, region_W, [&](const Eigen::Vector3d& c, double half) {
+    cubes.push_back({c, half});
+    return true;
+  });
   return std::make_shared<const sim::Obstacles>(std::move(cubes), X_WO, margin, region_W);
 }
 

@@ -206,24 +206,17 @@ geometry::TriangleMesh OccupiedMesh(const octomap::OcTree& tree, const Eigen::Al
   if (region_W.isEmpty()) return mesh;
   const Eigen::Isometry3d X_OW = X_WO.inverse();
   const double res = tree.getResolution();
-  const auto point = [](const Eigen::Vector3d& p) {
-    return octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
-  };
   const auto occupied = [&](const Eigen::Vector3d& p) {
     const octomap::OcTreeNode* n = tree.search(p.x(), p.y(), p.z());
     return n != nullptr && tree.isNodeOccupied(n);
   };
   std::size_t leaves = 0;
-  for (auto it = tree.begin_leafs_bbx(point(region_W.min()), point(region_W.max())), end = tree.end_leafs_bbx();
-       it != end; ++it) {
-    if (!tree.isNodeOccupied(*it)) continue;
+  ForEachOccupiedLeaf(tree, region_W, [&](const Eigen::Vector3d& c, double h) {
     if (++leaves > max_leaves) {
       if (truncated != nullptr) *truncated = true;
-      break;
+      return false;
     }
-    const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
-    const double h = 0.5 * it.getSize();
-    const bool finest = it.getSize() <= 1.5 * res;
+    const bool finest = 2.0 * h <= 1.5 * res;
     for (int axis = 0; axis < 3; ++axis) {
       for (int side = -1; side <= 1; side += 2) {
         const Eigen::Vector3d n = side * Eigen::Vector3d::Unit(axis);
@@ -241,7 +234,8 @@ geometry::TriangleMesh OccupiedMesh(const octomap::OcTree& tree, const Eigen::Al
         mesh.triangles.push_back({base, base + 2, base + 3});
       }
     }
-  }
+    return true;
+  });
   return mesh;
 }
 

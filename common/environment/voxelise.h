@@ -54,6 +54,23 @@ geometry::TriangleMesh OccupiedMesh(const octomap::OcTree& tree, const Eigen::Al
                                     const Eigen::Isometry3d& X_WO, std::size_t max_leaves = 50000,
                                     bool* truncated = nullptr);
 
+/// Calls f(centre_W, half_side) for each occupied leaf of `tree` that meets the box
+/// `box_W` (the octree's leaf order; a pruned leaf is one larger cube) until f returns
+/// false. Returns false when f stopped it.
+template <typename F>
+bool ForEachOccupiedLeaf(const octomap::OcTree& tree, const Eigen::AlignedBox3d& box_W, F&& f) {
+  const auto point = [](const Eigen::Vector3d& p) {
+    return octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+  };
+  for (auto it = tree.begin_leafs_bbx(point(box_W.min()), point(box_W.max())), end = tree.end_leafs_bbx(); it != end;
+       ++it) {
+    if (tree.isNodeOccupied(*it) && !f(Eigen::Vector3d(it.getX(), it.getY(), it.getZ()), 0.5 * it.getSize())) {
+      return false;
+    }
+  }
+  return true;
+}
+
 /// Occupied leaves of `tree`, counted at the finest resolution (a pruned leaf of size s
 /// counts (s / resolution)^3).
 std::size_t OccupiedVoxels(const octomap::OcTree& tree);

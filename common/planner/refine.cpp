@@ -95,11 +95,12 @@ Candidate RefinedCandidate(const Candidate& from, const double* x, const RefineC
   Eigen::Vector3d p = from.p_OA + tilt * (from.X_OH.translation() - from.p_OA);
   c.approach_O = (tilt * a).normalized();
   c.thumb_O = (tilt * roll * from.thumb_O).normalized();
-  p += x[0] * config.step_position * (tilt * u) + x[1] * config.step_position * (tilt * v);
+  const Eigen::Vector3d across = x[0] * config.step_position * (tilt * u) + x[1] * config.step_position * (tilt * v);
+  p += across;
   p -= x[2] * config.step_standoff * c.approach_O;
   c.X_OH.linear() = R;
   c.X_OH.translation() = p;
-  c.p_OA = from.p_OA + x[0] * config.step_position * (tilt * u) + x[1] * config.step_position * (tilt * v);
+  c.p_OA = from.p_OA + across;
   c.nhat_OA = -c.approach_O;
   if (HasSpread(hand)) {
     c.spread = std::clamp(from.spread + x[6] * config.step_spread_deg * kDeg, hand.spread().lower, hand.spread().upper);

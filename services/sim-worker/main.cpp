@@ -134,10 +134,9 @@ class SimWorker {
   bool Step() {
     for (auto it = queue_.begin(); it != queue_.end(); ++it) {
       const auto job = jobs_.find(it->work.job_id);
-      if (job != jobs_.end() && !job->second.environment_id.empty() &&
-          !(model_.job == job->first && model_.environment)) {
+      if (job != jobs_.end() && !job->second.environment_id.empty()) {
         std::string problem;
-        if (environments_.For(job->second, &problem) == nullptr) {
+        if (EnvironmentOf(job->second, &problem) == nullptr) {
           if (problem.empty()) continue;  // not come yet
           const std::string id = it->work.job_id;
           service::Log(kName, id, problem);
@@ -168,8 +167,7 @@ class SimWorker {
       const auto job = jobs_.find(q.work.job_id);
       if (job == jobs_.end()) continue;
       std::string problem;
-      if (job->second.environment_id.empty() || (model_.job == job->first && model_.environment) ||
-          environments_.For(job->second, &problem) != nullptr || !problem.empty()) {
+      if (job->second.environment_id.empty() || EnvironmentOf(job->second, &problem) != nullptr || !problem.empty()) {
         return true;
       }
     }
@@ -277,6 +275,14 @@ class SimWorker {
     if (queue_.empty()) status_.job_id.clear();
   }
 
+  // The environment a job with one runs on: the one kept for the job running here, else
+  // the topic's (EnvironmentStore::For: null, with `problem` empty while it has not come).
+  const messages::Environment* EnvironmentOf(const messages::Job& job, std::string* problem) const {
+    problem->clear();
+    if (model_.job == job.job_id && model_.environment) return &*model_.environment;
+    return environments_.For(job, problem);
+  }
+
   // The job's environment for this batch: the obstacles re-taken when a start pose of the
   // batch could reach outside the region they were taken from (with room to spare, so
   // that the next batches fit).
@@ -288,8 +294,7 @@ class SimWorker {
     }
     if (needed.isEmpty() || (model_.config.culler && model_.region.contains(needed))) return;
     std::string problem;
-    const messages::Environment* env = environments_.For(job, &problem);
-    if (env == nullptr && model_.environment) env = &*model_.environment;
+    const messages::Environment* env = EnvironmentOf(job, &problem);
     if (env == nullptr) throw std::runtime_error(problem.empty() ? "its environment is not held" : problem);
     if (!model_.environment) model_.environment = *env;
     model_.region = needed.extend(model_.region);
