@@ -26,25 +26,54 @@
   the proximal, see barrett.yaml). The coupling, breakaway and spread preset are in
   barrett.yaml; this file is plain kinematics.
 
-  Collision geometry: boxes only. ODE's sphere, capsule and cylinder colliders against a
-  triangle mesh report nothing once the primitive's centre has passed behind a triangle,
-  boxes are tested by separating axes and see any overlap. Sizes after GraspIt!'s link
-  bounding boxes: palm 89 mm across, its face at z = 12.8 mm; knuckle 24 x 24 mm;
-  proximal 25 mm (closing plane) x 19 mm (along the axis), reaching 10 mm behind its joint
-  and 5 mm past the distal joint; distal 19 mm thick x 23 mm wide, its tip 55 mm from the
-  distal joint.
+  Collision geometry: boxes only, several per link. ODE's sphere, capsule and cylinder
+  colliders against a triangle mesh report nothing once the primitive's centre has passed
+  behind a triangle; boxes are tested by separating axes and see any overlap. The boxes
+  follow GraspIt!'s Barrett link meshes (models/robots/Barrett/iv: measured, each mesh
+  vertex inside the boxes of its link), converted from GraspIt!'s link frames (at the far
+  end of each DH step) to these joint frames (p_here = Tx(a) Rx(alpha) p_GraspIt!):
+    palm: the flat face at z = 0 (the finger bases 1 mm below it), a plate 88.6 mm across
+      and 53 mm deep (y in +-26.5 mm; its corners cut in two steps), on a spine 24.8 mm wide
+      and an 89 mm base from z = -34.5 to -82.9 mm; the thumb's base housing
+      (x in +-12.4 mm, y in -64.4 ... -34.1 mm) is the only part above the face, up to
+      z = 12.8 mm.
+    knuckles (f1, f2): under the plate from the spread axis to the proximal joint; the hub
+      about the proximal joint rises to 12.8 mm above the face, as the thumb's housing.
+    proximal links: 18.9 mm wide (along the joint axis), 26 mm thick at the base tapering
+      to 22 mm, the inner (grasping, +y) face 15.0 ... 13.0 mm off the joint line; the
+      rounded ends about the joints lie within the knuckle's hub and the distal link's fork.
+    distal links: 23 mm wide, the pad flat at y = 10.7 mm, the back tapering from 18.9 mm
+      to 15.9 mm thick, the tip 2 mm past the DH end point (55 mm from the joint).
+  The boxes cover each mesh (nothing outside), filling 80-93% of their union; the largest
+  gaps are the housing's sloping top and the chamfers at the fingertip.
 -->
 <robot name="barrett_bh8">
 
   <link name="palm">
+    <!-- the face plate at its widest, down to the base (the slot under the plate, where the knuckles turn, is filled) -->
     <collision>
-      <origin xyz="0 0 -0.03505" rpy="0 0 0"/>
-      <geometry><box size="0.089 0.089 0.0957"/></geometry>
+      <origin xyz="-0.000003 0 -0.01725" rpy="0 0 0"/>
+      <geometry><box size="0.088616 0.03 0.0345"/></geometry>
     </collision>
-    <!-- the thumb's fixed knuckle housing around its proximal joint -->
+    <!-- the face plate towards the knuckles and the thumb -->
     <collision>
-      <origin xyz="0 -0.05 -0.001" rpy="0 0 0"/>
-      <geometry><box size="0.024 0.024 0.024"/></geometry>
+      <origin xyz="0 0 -0.01725" rpy="0 0 0"/>
+      <geometry><box size="0.0794 0.053 0.0345"/></geometry>
+    </collision>
+    <!-- the thumb's base housing, the only part above the face (GraspIt!: peak 12.8 mm at y = -46.5 mm) -->
+    <collision>
+      <origin xyz="0 -0.049251 -0.010855" rpy="0 0 0"/>
+      <geometry><box size="0.0248 0.030385 0.047289"/></geometry>
+    </collision>
+    <!-- the spine between the housing, the plate and the bridge between f1 and f2 -->
+    <collision>
+      <origin xyz="0 0.000471 -0.01725" rpy="0 0 0"/>
+      <geometry><box size="0.024844 0.069058 0.0345"/></geometry>
+    </collision>
+    <!-- the base -->
+    <collision>
+      <origin xyz="0 0 -0.0587" rpy="0 0 0"/>
+      <geometry><box size="0.089 0.089 0.0484"/></geometry>
     </collision>
   </link>
 
@@ -57,9 +86,20 @@
     <limit lower="0" upper="3.141592653589793" effort="5" velocity="1"/>
   </joint>
   <link name="f1_knuckle">
+    <!-- from the spread axis to the proximal joint, under the palm plate -->
     <collision>
-      <origin xyz="0.025 0 0" rpy="0 0 0"/>
-      <geometry><box size="0.074 0.024 0.024"/></geometry>
+      <origin xyz="0.026279 0 0.02115" rpy="0 0 0"/>
+      <geometry><box size="0.076328 0.0248 0.0247"/></geometry>
+    </collision>
+    <!-- the hub about the proximal joint, up to the palm face -->
+    <collision>
+      <origin xyz="0.046027 0 0.01625" rpy="0 0 0"/>
+      <geometry><box size="0.036831 0.0248 0.0345"/></geometry>
+    </collision>
+    <!-- the hub's top, rising to the housing's height (12.8 mm above the face) -->
+    <collision>
+      <origin xyz="0.049089 0 -0.002494" rpy="0 0 0"/>
+      <geometry><box size="0.030062 0.0248 0.022589"/></geometry>
     </collision>
   </link>
 
@@ -71,9 +111,15 @@
     <limit lower="0" upper="2.5132741228718345" effort="5" velocity="1"/>
   </joint>
   <link name="f1_proximal">
+    <!-- inner half (the rounded ends about both joints lie within the knuckle's hub and the distal link's fork) -->
     <collision>
-      <origin xyz="0.0325 0.001 0" rpy="0 0 0"/>
-      <geometry><box size="0.085 0.025 0.019"/></geometry>
+      <origin xyz="0.025125 0.00199 -0.00009" rpy="0 0 0"/>
+      <geometry><box size="0.021749 0.026 0.01888"/></geometry>
+    </collision>
+    <!-- outer half: the link tapers from 26 to 22 mm -->
+    <collision>
+      <origin xyz="0.046876 0.00199 -0.00009" rpy="0 0 0"/>
+      <geometry><box size="0.021751 0.024 0.01888"/></geometry>
     </collision>
   </link>
 
@@ -85,9 +131,15 @@
     <limit lower="0" upper="0.8377580409572782" effort="5" velocity="1"/>
   </joint>
   <link name="f1_distal">
+    <!-- the fork about the distal joint and the inner half -->
     <collision>
-      <origin xyz="0.0235 0.001 0" rpy="0 0 0"/>
-      <geometry><box size="0.063 0.019 0.023"/></geometry>
+      <origin xyz="0.011249 0.000808 -0.00001" rpy="0 0 0"/>
+      <geometry><box size="0.043501 0.019854 0.023"/></geometry>
+    </collision>
+    <!-- the outer half to the tip; the pad is flat at y = 10.7 mm, the back tapers -->
+    <collision>
+      <origin xyz="0.045001 0.002763 -0.00001" rpy="0 0 0"/>
+      <geometry><box size="0.024001 0.015943 0.023"/></geometry>
     </collision>
   </link>
 
@@ -107,9 +159,20 @@
     <limit lower="0" upper="3.141592653589793" effort="5" velocity="1"/>
   </joint>
   <link name="f2_knuckle">
+    <!-- from the spread axis to the proximal joint, under the palm plate -->
     <collision>
-      <origin xyz="0.025 0 0" rpy="0 0 0"/>
-      <geometry><box size="0.074 0.024 0.024"/></geometry>
+      <origin xyz="0.026279 0 -0.02115" rpy="0 0 0"/>
+      <geometry><box size="0.076328 0.0248 0.0247"/></geometry>
+    </collision>
+    <!-- the hub about the proximal joint, up to the palm face -->
+    <collision>
+      <origin xyz="0.046027 0 -0.01625" rpy="0 0 0"/>
+      <geometry><box size="0.036831 0.0248 0.0345"/></geometry>
+    </collision>
+    <!-- the hub's top, rising to the housing's height (12.8 mm above the face) -->
+    <collision>
+      <origin xyz="0.049089 0 0.002494" rpy="0 0 0"/>
+      <geometry><box size="0.030062 0.0248 0.022589"/></geometry>
     </collision>
   </link>
 
@@ -121,9 +184,15 @@
     <limit lower="0" upper="2.5132741228718345" effort="5" velocity="1"/>
   </joint>
   <link name="f2_proximal">
+    <!-- inner half (the rounded ends about both joints lie within the knuckle's hub and the distal link's fork) -->
     <collision>
-      <origin xyz="0.0325 0.001 0" rpy="0 0 0"/>
-      <geometry><box size="0.085 0.025 0.019"/></geometry>
+      <origin xyz="0.025125 0.00199 -0.00009" rpy="0 0 0"/>
+      <geometry><box size="0.021749 0.026 0.01888"/></geometry>
+    </collision>
+    <!-- outer half: the link tapers from 26 to 22 mm -->
+    <collision>
+      <origin xyz="0.046876 0.00199 -0.00009" rpy="0 0 0"/>
+      <geometry><box size="0.021751 0.024 0.01888"/></geometry>
     </collision>
   </link>
 
@@ -135,9 +204,15 @@
     <limit lower="0" upper="0.8377580409572782" effort="5" velocity="1"/>
   </joint>
   <link name="f2_distal">
+    <!-- the fork about the distal joint and the inner half -->
     <collision>
-      <origin xyz="0.0235 0.001 0" rpy="0 0 0"/>
-      <geometry><box size="0.063 0.019 0.023"/></geometry>
+      <origin xyz="0.011249 0.000808 -0.00001" rpy="0 0 0"/>
+      <geometry><box size="0.043501 0.019854 0.023"/></geometry>
+    </collision>
+    <!-- the outer half to the tip; the pad is flat at y = 10.7 mm, the back tapers -->
+    <collision>
+      <origin xyz="0.045001 0.002763 -0.00001" rpy="0 0 0"/>
+      <geometry><box size="0.024001 0.015943 0.023"/></geometry>
     </collision>
   </link>
 
@@ -157,9 +232,15 @@
     <limit lower="0" upper="2.5132741228718345" effort="5" velocity="1"/>
   </joint>
   <link name="f3_proximal">
+    <!-- inner half (the rounded ends about both joints lie within the knuckle's hub and the distal link's fork) -->
     <collision>
-      <origin xyz="0.0325 0.001 0" rpy="0 0 0"/>
-      <geometry><box size="0.085 0.025 0.019"/></geometry>
+      <origin xyz="0.025125 0.00199 -0.00009" rpy="0 0 0"/>
+      <geometry><box size="0.021749 0.026 0.01888"/></geometry>
+    </collision>
+    <!-- outer half: the link tapers from 26 to 22 mm -->
+    <collision>
+      <origin xyz="0.046876 0.00199 -0.00009" rpy="0 0 0"/>
+      <geometry><box size="0.021751 0.024 0.01888"/></geometry>
     </collision>
   </link>
 
@@ -171,9 +252,15 @@
     <limit lower="0" upper="0.8377580409572782" effort="5" velocity="1"/>
   </joint>
   <link name="f3_distal">
+    <!-- the fork about the distal joint and the inner half -->
     <collision>
-      <origin xyz="0.0235 0.001 0" rpy="0 0 0"/>
-      <geometry><box size="0.063 0.019 0.023"/></geometry>
+      <origin xyz="0.011249 0.000808 -0.00001" rpy="0 0 0"/>
+      <geometry><box size="0.043501 0.019854 0.023"/></geometry>
+    </collision>
+    <!-- the outer half to the tip; the pad is flat at y = 10.7 mm, the back tapers -->
+    <collision>
+      <origin xyz="0.045001 0.002763 -0.00001" rpy="0 0 0"/>
+      <geometry><box size="0.024001 0.015943 0.023"/></geometry>
     </collision>
   </link>
 

@@ -89,7 +89,8 @@ TEST(HandModelTest, LoadsBarrett) {
   EXPECT_DOUBLE_EQ(h.settings().contact_threshold, 0.0002);
   EXPECT_DOUBLE_EQ(h.settings().close_step, 0.01);
   EXPECT_DOUBLE_EQ(h.settings().contact_merge_distance, 0.003);
-  EXPECT_DOUBLE_EQ(h.thinnest_shape(), 0.019);
+  // The distal links' outer half: 15.9 mm from its flat pad to its tapered back.
+  EXPECT_DOUBLE_EQ(h.thinnest_shape(), 0.015943);
 }
 
 // The exact bounds of the shapes against the bounds of their tessellation (HandMesh,
@@ -271,7 +272,7 @@ TEST_F(BadConfigTest, StructuralErrors) {
 TEST_F(BadConfigTest, BadUrdf) {
   DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(Write(yaml_, "<robot name='x'><link name='a'>")), HandError,
                                 "barrett.urdf: cannot parse URDF");
-  const std::string mesh = std::regex_replace(urdf_, std::regex("<box size=\"0.089 0.089 0.0957\"/>"),
+  const std::string mesh = std::regex_replace(urdf_, std::regex("<box size=\"0.088616 0.03 0.0345\"/>"),
                                               "<mesh filename=\"palm.stl\"/>");
   ASSERT_NE(mesh, urdf_);
   DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(Write(yaml_, mesh)), HandError, "link 'palm': collision mesh");

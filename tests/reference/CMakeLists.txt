@@ -1,5 +1,5 @@
 # GraspIt!'s results for the Barrett on the procedural objects (tests/data), read into
-# structs and compared with dtgrasp's simulation; bench/sim/graspit_agreement reports it.
+# structs and compared with dtgrasp's simulation; bench/sim/graspit_agreement.cpp reports it.
 add_library(dtgrasp_graspit_reference STATIC graspit_reference.cpp)
 add_library(dtgrasp::graspit_reference ALIAS dtgrasp_graspit_reference)
 target_include_directories(dtgrasp_graspit_reference PUBLIC ${PROJECT_SOURCE_DIR}/tests)

@@ -20,7 +20,7 @@
 namespace dtgrasp::sim {
 namespace {
 
-constexpr double kPalmFace = 0.0128;  // the Barrett palm's face is 12.8 mm up z_H
+constexpr double kPalmFace = 0.0;  // the Barrett palm's face is the plane z_H = 0
 
 std::shared_ptr<const hand::HandModel> Barrett() {
   static const auto hand =
@@ -172,8 +172,10 @@ TEST_F(SimWithObstacles, AFingerStopsAtAWallBesideTheObject) {
   const EvalResult free = Run({});
   ASSERT_EQ(free.status, EvalStatus::kGrasped);
   // The thumb (-y_H = -x_O) closes onto the box's face x = -0.03. A wall of 2 mm voxels
-  // 2 mm outside that face, as tall as the box: the thumb stops on the wall.
-  const auto wall = Slab(Eigen::Vector3d(-0.036, -0.046, -0.07), Eigen::Vector3d(-0.032, 0.046, 0.07), 0.001);
+  // 2 mm outside that face, from the box's bottom to 20 mm below its top (the thumb's
+  // base housing and its open proximal link stand 12.8 and 14 mm proud of the palm face,
+  // so a wall up to the top would stop the approach): the thumb stops on the wall.
+  const auto wall = Slab(Eigen::Vector3d(-0.036, -0.046, -0.07), Eigen::Vector3d(-0.032, 0.046, 0.05), 0.001);
   const EvalResult r = Run(wall);
   ASSERT_EQ(r.status, EvalStatus::kGrasped);
   EXPECT_FALSE(r.approach_stopped);

@@ -69,15 +69,16 @@ TEST(OverlapTest, BoxBoxAgreesWithBoxTriangles) {
 }
 
 TEST(OverlapTest, OdeBoxTrimeshAgreesWithExactTest) {
-  // A hand with one box link (the palm), a modest sphere mesh; random box poses around
-  // its surface, from clear to deep.
+  // A link of two boxes (a distal link), a modest sphere mesh; random link poses around
+  // its surface, from clear to deep. The link meets the mesh where either box does.
   const auto hand = std::make_shared<const hand::HandModel>(hand::HandModel::Load(hand::HandConfigPath("barrett")));
   const SimModel model(hand, objects::MakeGeodesicSphere(0.04, 10));
   Scene scene(model);
   const hand::HandModel& h = model.hand();
   const int link = h.FindLink("f1_distal");
-  ASSERT_EQ(h.links()[static_cast<std::size_t>(link)].shapes.size(), 1u);
-  const hand::Shape& shape = h.links()[static_cast<std::size_t>(link)].shapes[0];
+  const std::vector<hand::Shape>& shapes = h.links()[static_cast<std::size_t>(link)].shapes;
+  ASSERT_EQ(shapes.size(), 2u);
+  for (const hand::Shape& shape : shapes) ASSERT_EQ(shape.type, hand::ShapeType::kBox);
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> radius(0.02, 0.07);
   int hits = 0, disagreements = 0;
@@ -86,15 +87,18 @@ TEST(OverlapTest, OdeBoxTrimeshAgreesWithExactTest) {
     Eigen::Isometry3d X_OL = RandomPose(rng, 1.0);
     X_OL.translation() = X_OL.translation().normalized() * radius(rng);
     scene.PlaceLink(static_cast<std::size_t>(link), X_OL);
-    Obb box;
-    box.X_OB = X_OL * shape.X_LG;
-    box.half = 0.5 * shape.size;
     bool exact = false;
-    for (const auto& t : mesh.triangles)
-      if (ObbTriangleOverlap(box, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]])) {
-        exact = true;
-        break;
-      }
+    for (const hand::Shape& shape : shapes) {
+      Obb box;
+      box.X_OB = X_OL * shape.X_LG;
+      box.half = 0.5 * shape.size;
+      for (const auto& t : mesh.triangles)
+        if (ObbTriangleOverlap(box, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]])) {
+          exact = true;
+          break;
+        }
+      if (exact) break;
+    }
     const bool ode = scene.LinkHitsObject(static_cast<std::size_t>(link));
     hits += exact;
     disagreements += ode != exact;

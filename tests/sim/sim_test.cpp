@@ -19,7 +19,7 @@ namespace dtgrasp::sim {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kPalmFace = 0.0128;  // the Barrett palm's face is 12.8 mm up z_H
+constexpr double kPalmFace = 0.0;  // the Barrett palm's face is the plane z_H = 0
 const Eigen::Vector3d kX = Eigen::Vector3d::UnitX(), kY = Eigen::Vector3d::UnitY(), kZ = Eigen::Vector3d::UnitZ();
 
 std::shared_ptr<const hand::HandModel> Barrett() {
@@ -118,9 +118,15 @@ Case BoxCase() {  // onto the 6 x 9 cm face, the fingers across the 6 cm side
   return {"box", [] { return objects::MakeObject("box"); }, BoxSdf({0.06, 0.09, 0.14}),
           HandPose(-kZ, kY, Eigen::Vector3d(0, 0, 0.07 + kPalmFace + 0.03)), 0.0};
 }
-Case WideBoxCase() {  // 8.5 cm wide: the proximal links reach its edges first
-  return {"wide box", [] { return objects::MakeBox(0.085, 0.09, 0.14); }, BoxSdf({0.085, 0.09, 0.14}),
-          HandPose(-kZ, kY, Eigen::Vector3d(0, 0, 0.07 + kPalmFace + 0.03)), 0.0};
+// A slab 23 cm long and 1.5 cm thick under the open hand, the fingers along its length:
+// the proximal links' inner faces (14 mm above the palm face when open) land on its top
+// first, and the distal links, out past its ends, close on over its end edges and hook
+// under them. The hook is a narrow window: below 21.5 cm the distal links pass the ends,
+// above 23.5 cm they land on the top; between 22.2 and 22.5 cm the grasp is not force
+// closure.
+Case WideBoxCase() {
+  return {"wide box", [] { return objects::MakeBox(0.23, 0.09, 0.015); }, BoxSdf({0.23, 0.09, 0.015}),
+          HandPose(-kZ, kY, Eigen::Vector3d(0, 0, 0.0075 + kPalmFace + 0.095)), 0.0};
 }
 
 struct Outcome {
@@ -338,8 +344,11 @@ TEST(SimTest, ApproachAwayFromTheObjectMisses) {
   // Passing beside it: also missed.
   req.X_OH = HandPose(-kX, kZ, Eigen::Vector3d(0.1, 0.25, 0));
   EXPECT_EQ(Evaluate(model, data, req).status, EvalStatus::kMissed);
-  // A shorter max travel that ends before the object: missed.
+  // A shorter max travel that ends before the object: missed. (At the case's spread 0 the
+  // fingers lie beside the cylinder; at 60 deg the open proximal links, 14 mm proud of the
+  // palm face, would reach it.)
   req.X_OH = CylinderCase().X_OH;
+  req.spread = CylinderCase().spread;
   req.max_travel = 0.02;
   EXPECT_EQ(Evaluate(model, data, req).status, EvalStatus::kMissed);
 }
