@@ -36,16 +36,23 @@
       and 53 mm deep (y in +-26.5 mm; its corners cut in two steps), on a spine 24.8 mm wide
       and an 89 mm base from z = -34.5 to -82.9 mm; the thumb's base housing
       (x in +-12.4 mm, y in -64.4 ... -34.1 mm) is the only part above the face, up to
-      z = 12.8 mm.
+      z = 12.8 mm at y = -46.5 mm. Its top is a convex profile (y, z) = (-34.1, 0),
+      (-40.1, 9.2), (-46.5, 12.8), (-57.3, 11.4), (-62.7, 5.8), (-64.1, 0) mm, one box
+      16 mm deep under each of its five edges (a box's outer face on the edge, turned
+      about x), the body below the face one more box.
     knuckles (f1, f2): under the plate from the spread axis to the proximal joint; the hub
-      about the proximal joint rises to 12.8 mm above the face, as the thumb's housing.
+      about the proximal joint rises to 12.8 mm above the face with the same profile as
+      the thumb's housing (GraspIt!'s palm carries the thumb's knuckle in that shape), and
+      the same five boxes under its edges.
     proximal links: 18.9 mm wide (along the joint axis), 26 mm thick at the base tapering
       to 22 mm, the inner (grasping, +y) face 15.0 ... 13.0 mm off the joint line; the
       rounded ends about the joints lie within the knuckle's hub and the distal link's fork.
     distal links: 23 mm wide, the pad flat at y = 10.7 mm, the back tapering from 18.9 mm
       to 15.9 mm thick, the tip 2 mm past the DH end point (55 mm from the joint).
-  The boxes cover each mesh (nothing outside), filling 80-93% of their union; the largest
-  gaps are the housing's sloping top and the chamfers at the fingertip.
+  The boxes cover each mesh but for the face plate's rounded outline, cut in two steps
+  (|y| <= 15 mm: x within 44.3 mm; |y| <= 26.5 mm: 39.7 mm), which leaves up to 2 mm of
+  its rim outside between |y| = 15 and 20 mm and fills up to 9 mm past its corners beyond
+  |y| = 20 mm. Other gaps: the spine's slope between f1 and f2 and the fingertip's chamfers.
 -->
 <robot name="barrett_bh8">
 
@@ -60,10 +67,31 @@
       <origin xyz="0 0 -0.01725" rpy="0 0 0"/>
       <geometry><box size="0.0794 0.053 0.0345"/></geometry>
     </collision>
-    <!-- the thumb's base housing, the only part above the face (GraspIt!: peak 12.8 mm at y = -46.5 mm) -->
+    <!-- the thumb's base housing below the face -->
     <collision>
-      <origin xyz="0 -0.049251 -0.010855" rpy="0 0 0"/>
-      <geometry><box size="0.0248 0.030385 0.047289"/></geometry>
+      <origin xyz="0 -0.0492505 -0.01725" rpy="0 0 0"/>
+      <geometry><box size="0.0248 0.030385 0.0345"/></geometry>
+    </collision>
+    <!-- the housing's top above the face, one box under each edge of its profile -->
+    <collision>
+      <origin xyz="0 -0.043752 0.000184" rpy="1.570796 -0.989027 -1.570796"/>
+      <geometry><box size="0.010964 0.016 0.0248"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 -0.047228 0.004006" rpy="1.570796 -0.513274 -1.570796"/>
+      <geometry><box size="0.007393 0.016 0.0248"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 -0.05094 0.004177" rpy="1.570796 0.124127 -1.570796"/>
+      <geometry><box size="0.010904 0.016 0.0248"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 -0.054191 0.00312" rpy="1.570796 0.814481 -1.570796"/>
+      <geometry><box size="0.007781 0.016 0.0248"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 -0.055635 0.00096" rpy="1.570796 1.327147 -1.570796"/>
+      <geometry><box size="0.005956 0.016 0.0248"/></geometry>
     </collision>
     <!-- the spine between the housing, the plate and the bridge between f1 and f2 -->
     <collision>
@@ -96,10 +124,26 @@
       <origin xyz="0.046027 0 0.01625" rpy="0 0 0"/>
       <geometry><box size="0.036831 0.0248 0.0345"/></geometry>
     </collision>
-    <!-- the hub's top, rising to the housing's height (12.8 mm above the face) -->
+    <!-- the hub's top above the palm face, one box under each edge of its profile -->
     <collision>
-      <origin xyz="0.049089 0 -0.002494" rpy="0 0 0"/>
-      <geometry><box size="0.030062 0.0248 0.022589"/></geometry>
+      <origin xyz="0.043752 0 -0.001184" rpy="-1.570796 0.989027 0"/>
+      <geometry><box size="0.010964 0.016 0.0248"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.047228 0 -0.005006" rpy="-1.570796 0.513274 0"/>
+      <geometry><box size="0.007393 0.016 0.0248"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.05094 0 -0.005177" rpy="-1.570796 -0.124127 0"/>
+      <geometry><box size="0.010904 0.016 0.0248"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.054191 0 -0.00412" rpy="-1.570796 -0.814481 0"/>
+      <geometry><box size="0.007781 0.016 0.0248"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.055635 0 -0.00196" rpy="-1.570796 -1.327147 0"/>
+      <geometry><box size="0.005956 0.016 0.0248"/></geometry>
     </collision>
   </link>
 
@@ -169,10 +213,26 @@
       <origin xyz="0.046027 0 -0.01625" rpy="0 0 0"/>
       <geometry><box size="0.036831 0.0248 0.0345"/></geometry>
     </collision>
-    <!-- the hub's top, rising to the housing's height (12.8 mm above the face) -->
+    <!-- the hub's top above the palm face, one box under each edge of its profile -->
     <collision>
-      <origin xyz="0.049089 0 0.002494" rpy="0 0 0"/>
-      <geometry><box size="0.030062 0.0248 0.022589"/></geometry>
+      <origin xyz="0.043752 0 0.001184" rpy="1.570796 -0.989027 0"/>
+      <geometry><box size="0.010964 0.016 0.0248"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.047228 0 0.005006" rpy="1.570796 -0.513274 0"/>
+      <geometry><box size="0.007393 0.016 0.0248"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.05094 0 0.005177" rpy="1.570796 0.124127 0"/>
+      <geometry><box size="0.010904 0.016 0.0248"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.054191 0 0.00412" rpy="1.570796 0.814481 0"/>
+      <geometry><box size="0.007781 0.016 0.0248"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.055635 0 0.00196" rpy="1.570796 1.327147 0"/>
+      <geometry><box size="0.005956 0.016 0.0248"/></geometry>
     </collision>
   </link>
 

@@ -147,9 +147,11 @@ TEST(CliTest, PlanCullsOnATableAndRefusesABadOctree) {
 // and `evaluate` with the same obstacle options reproduces every grasp bit for bit.
 TEST(CliTest, PlanOnATableRecordsItAndEvaluateWithTheTableReproducesEachGrasp) {
   TempDir dir;
-  const fs::path mug = dir / "mug.stl", out = dir / "out";
-  ASSERT_EQ(RunCommand(kCli + " make-object mug -o " + Quote(mug.string())).exit_code, 0);
-  const auto r = RunCommand(kCli + " plan " + Quote(mug.string()) + " --no-cache --mode full --top 5 --table -o " +
+  // The L bracket lies on the table on one of its arms: its best grasps close a finger on
+  // the table (the mug's, taken from above, keep clear of it).
+  const fs::path object = dir / "l_bracket.stl", out = dir / "out";
+  ASSERT_EQ(RunCommand(kCli + " make-object l_bracket -o " + Quote(object.string())).exit_code, 0);
+  const auto r = RunCommand(kCli + " plan " + Quote(object.string()) + " --no-cache --mode full --top 5 --table -o " +
                             Quote(out.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream json_file(out / "grasps.json");
@@ -167,7 +169,7 @@ TEST(CliTest, PlanOnATableRecordsItAndEvaluateWithTheTableReproducesEachGrasp) {
     std::ostringstream spread;
     spread << std::setprecision(17) << g.result().spread();
     const std::string evaluate =
-        kCli + " evaluate " + Quote(mug.string()) + " --json" + PoseArgs(g.result()) + " --spread " + spread.str();
+        kCli + " evaluate " + Quote(object.string()) + " --json" + PoseArgs(g.result()) + " --spread " + spread.str();
     const auto with = RunCommand(evaluate + " --table");
     ASSERT_EQ(with.exit_code, 0) << with.err;
     archive::GraspResult alone;

@@ -89,8 +89,9 @@ TEST(HandModelTest, LoadsBarrett) {
   EXPECT_DOUBLE_EQ(h.settings().contact_threshold, 0.0002);
   EXPECT_DOUBLE_EQ(h.settings().close_step, 0.01);
   EXPECT_DOUBLE_EQ(h.settings().contact_merge_distance, 0.003);
-  // The distal links' outer half: 15.9 mm from its flat pad to its tapered back.
-  EXPECT_DOUBLE_EQ(h.thinnest_shape(), 0.015943);
+  // The box under the shortest edge of the thumb housing's (and the knuckle hubs') profile,
+  // from (-62.7, 5.8) to (-64.1, 0) mm: 5.96 mm long.
+  EXPECT_DOUBLE_EQ(h.thinnest_shape(), 0.005956);
 }
 
 // The exact bounds of the shapes against the bounds of their tessellation (HandMesh,

@@ -120,11 +120,11 @@ TEST(GraspitReferenceTest, EpsilonOfGraspItsContactsIsGraspItsEpsilon) {
   EXPECT_EQ(compared, 640);
 }
 
-// dtgrasp's Barrett from GraspIt!'s 320 start poses. The palm's final position and the
-// joints meet the hands issue's targets (2 mm, 3 deg; the palm box whose face stood at
-// 12.8 mm gave 12.8 mm); force closure, ε's rank correlation and |Δε| are held at what the
-// model reaches now (90.3%, 0.845, 0.031; targets 92%, 0.9, 0.03), so a change of the
-// hand or the simulation that moves away from GraspIt! fails here.
+// dtgrasp's Barrett from GraspIt!'s 320 start poses. The palm's final position, the
+// joints and the median |Δε| meet the hands issue's targets (2 mm, 3 deg, 0.03; the palm
+// box whose face stood at 12.8 mm gave 12.8 mm, 2.15 deg, 0.074); force closure and ε's
+// rank correlation are held at what the model reaches now (90.6%, 0.866; targets 92%,
+// 0.9), so a change of the hand or the simulation that moves away from GraspIt! fails.
 TEST(GraspitReferenceTest, DtgraspFollowsGraspItFromItsStartPoses) {
   auto hand = std::make_shared<const hand::HandModel>(hand::HandModel::Load(hand::HandConfigPath("barrett")));
   std::vector<PoseComparison> all;
@@ -141,8 +141,8 @@ TEST(GraspitReferenceTest, DtgraspFollowsGraspItFromItsStartPoses) {
   EXPECT_LE(s.median_palm_distance, 0.002);
   EXPECT_LE(s.median_abs_djoint, 3.0 * std::numbers::pi / 180.0);
   EXPECT_GE(s.force_closure_agreement, 0.89);
-  EXPECT_GE(s.spearman_all, 0.83);
-  EXPECT_LE(s.median_abs_depsilon, 0.034);
+  EXPECT_GE(s.spearman_all, 0.85);
+  EXPECT_LE(s.median_abs_depsilon, 0.03);
 }
 
 TEST(GraspitReferenceTest, SpearmanOfKnownRankings) {
