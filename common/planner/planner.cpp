@@ -481,12 +481,24 @@ void Refine(const sim::SimModel& model, const PlannerConfig& config, internal::W
       return r;
     });
   });
+  // A refined grasp that came to the same grasp as another reported one (not its origin)
+  // or as a refined grasp already taken would make two distinct grasps one when ranked
+  // again, and the list could lose one of them: it is not taken (its origin stays).
+  std::vector<GraspPose> kept;
+  for (const Grasp& g : out.grasps) kept.push_back({g.result.X_OH, g.result.joint_values});
   std::vector<Evaluation> evaluations = std::move(out.evaluations);
   PlanStats stats = std::move(out.stats);
-  for (const Refinement& r : refined) {
+  for (std::size_t i = 0; i < k; ++i) {
+    const Refinement& r = refined[i];
     ++stats.refined;
     stats.refinement_simulations += r.simulations;
     if (!r.improved) continue;
+    const GraspPose pose{r.result.X_OH, r.result.joint_values};
+    bool duplicates = false;
+    for (std::size_t j = 0; j < kept.size() && !duplicates; ++j)
+      duplicates = j != i && SameGrasp(pose, kept[j], config.distinct);
+    if (duplicates) continue;
+    kept.push_back(pose);
     ++stats.refined_improved;
     stats.best_epsilon = std::max(stats.best_epsilon, r.result.epsilon);
     evaluations.push_back({r.candidate, r.result});
