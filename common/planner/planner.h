@@ -185,8 +185,9 @@ struct PlanStats {
   double best_epsilon = 0.0;
   bool greedy_stopped = false;  ///< greedy reached the threshold before the last level
   bool budget_reached = false;  ///< max_simulations cut the plan short
-  /// Refinement (PlannerConfig::refine): grasps refined, of them improved, simulations
-  /// spent (not in `simulated`, which counts the rounds').
+  /// Refinement (PlannerConfig::refine): grasps refined, of them improved and taken (an
+  /// improvement that lands on another reported grasp is dropped: ranked again, the two
+  /// would be one), simulations spent (not in `simulated`, which counts the rounds').
   std::size_t refined = 0;
   std::size_t refined_improved = 0;
   std::size_t refinement_simulations = 0;
