@@ -68,7 +68,7 @@ constexpr std::size_t kMaxBudget = 1000;
 // Part 3's refinement (--refine-top, --refine-sims, --refine-share, --refine-algorithm).
 int g_refine_top = 10;
 std::size_t g_refine_per_grasp = 40;
-double g_refine_share = 0.5;
+double g_refine_share = 0.3;
 std::string g_refine_algorithm = "sbplx";
 
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
