@@ -5,5 +5,5 @@ target_link_libraries(sim_bench PRIVATE dtgrasp::sim dtgrasp::objects dtgrasp::q
 # (the reader of that reference lives with the tests, tests/reference).
 if(DTGRASP_BUILD_TESTS)
   add_executable(graspit_agreement graspit_agreement.cpp)
-  target_link_libraries(graspit_agreement PRIVATE dtgrasp::graspit_reference dtgrasp::objects)
+  target_link_libraries(graspit_agreement PRIVATE dtgrasp::graspit_reference)
 endif()

@@ -18,7 +18,6 @@
 #include <vector>
 
 #include "hand/hand_model.h"
-#include "objects/procedural.h"
 #include "reference/graspit_reference.h"
 #include "sim/sim.h"
 
@@ -67,18 +66,15 @@ int main(int argc, char** argv) {
     std::vector<PoseComparison> all;
     for (const auto& object : ref.objects) {
       if (!only.empty() && object.name != only) continue;
-      std::vector<const dtgrasp::reference::GraspitGrasp*> grasps;
-      for (const auto& g : ref.grasps) {
-        if (g.object == object.name) grasps.push_back(&g);
-      }
-      dtgrasp::sim::SimModel model(hand, dtgrasp::objects::MakeObject(object.name));
-      std::vector<PoseComparison> poses = dtgrasp::reference::ComparePoses(model, grasps);
+      std::vector<PoseComparison> poses = dtgrasp::reference::CompareObject(ref, hand, object.name);
       PrintRow(object.name.c_str(), dtgrasp::reference::Summarise(poses));
       if (detail) {
         for (const PoseComparison& p : poses) {
+          // Contacts per body, GraspIt!'s (g:) and dtgrasp's (d:), "Barrett_" left off.
+          const auto label = [](const std::string& body) { return body.rfind("Barrett_", 0) == 0 ? body.substr(8) : body; };
           std::string links;
-          for (const auto& [body, n] : p.graspit_contacts) links += " g:" + body.substr(body.size() > 6 ? 8 : 0) + "=" + std::to_string(n);
-          for (const auto& [body, n] : p.dtgrasp_contacts) links += " d:" + body.substr(body.size() > 6 ? 8 : 0) + "=" + std::to_string(n);
+          for (const auto& [body, n] : p.graspit_contacts) links += " g:" + label(body) + "=" + std::to_string(n);
+          for (const auto& [body, n] : p.dtgrasp_contacts) links += " d:" + label(body) + "=" + std::to_string(n);
           std::printf("  %3d %-9s %2d  eps %.4f / %.4f  palm %6.2f mm  status %s  j[deg]", p.reference->index,
                       object.name.c_str(), p.reference->pose_index, p.epsilon, p.reference->TrueEpsilon(),
                       1000.0 * p.palm_distance, std::string(dtgrasp::sim::ToString(p.result.status)).c_str());

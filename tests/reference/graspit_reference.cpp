@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "objects/procedural.h"
+
 namespace dtgrasp::reference {
 namespace {
 
@@ -260,6 +262,16 @@ std::vector<PoseComparison> ComparePoses(const sim::SimModel& model, const std::
     out.push_back(std::move(c));
   }
   return out;
+}
+
+std::vector<PoseComparison> CompareObject(const GraspitReference& ref, std::shared_ptr<const hand::HandModel> hand,
+                                          const std::string& object) {
+  ref.Object(object);  // throws for an object the file does not list
+  std::vector<const GraspitGrasp*> grasps;
+  for (const GraspitGrasp& g : ref.grasps)
+    if (g.object == object) grasps.push_back(&g);
+  const sim::SimModel model(std::move(hand), objects::MakeObject(object));
+  return ComparePoses(model, grasps);
 }
 
 double Spearman(const std::vector<double>& a, const std::vector<double>& b) {

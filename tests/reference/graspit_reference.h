@@ -11,6 +11,7 @@
 #include <array>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -123,6 +124,11 @@ struct AgreementSummary {
 /// Barrett, μ = 1, the pose's spread and approach_max as the travel, everything else the
 /// hand's defaults.
 std::vector<PoseComparison> ComparePoses(const sim::SimModel& model, const std::vector<const GraspitGrasp*>& grasps);
+
+/// ComparePoses for every pose of the named object, on that object as
+/// objects::MakeObject makes it. The comparisons point into `ref`.
+std::vector<PoseComparison> CompareObject(const GraspitReference& ref, std::shared_ptr<const hand::HandModel> hand,
+                                          const std::string& object);
 
 AgreementSummary Summarise(const std::vector<PoseComparison>& poses);
 

@@ -129,11 +129,7 @@ TEST(GraspitReferenceTest, DtgraspFollowsGraspItFromItsStartPoses) {
   auto hand = std::make_shared<const hand::HandModel>(hand::HandModel::Load(hand::HandConfigPath("barrett")));
   std::vector<PoseComparison> all;
   for (const GraspitObject& o : Ref().objects) {
-    std::vector<const GraspitGrasp*> grasps;
-    for (const GraspitGrasp& g : Ref().grasps)
-      if (g.object == o.name) grasps.push_back(&g);
-    const sim::SimModel model(hand, objects::MakeObject(o.name));
-    for (PoseComparison& p : ComparePoses(model, grasps)) all.push_back(std::move(p));
+    for (PoseComparison& p : CompareObject(Ref(), hand, o.name)) all.push_back(std::move(p));
   }
   const AgreementSummary s = Summarise(all);
   EXPECT_EQ(s.poses, 320);
