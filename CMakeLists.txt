@@ -21,7 +21,27 @@ find_package(CycloneDDS REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)   # ODE ships no CMake config on Debian
+# ODE: by default the project's own build (scripts/build-ode, run by scripts/bootstrap):
+# Debian's 0.16.2 with thread-local collision caches, static, in .deps/ode. With
+# -DDTGRASP_SYSTEM_ODE=ON Debian's libode-dev instead, whose trimesh queries dtgrasp then
+# serialises process-wide (correct, but threads do not speed the simulation up).
+option(DTGRASP_SYSTEM_ODE "Link Debian's libode (mesh queries serialised) instead of .deps/ode" OFF)
+set(DTGRASP_ODE_PREFIX "${PROJECT_SOURCE_DIR}/.deps/ode" CACHE PATH "Where scripts/build-ode installed ODE")
+if(DTGRASP_SYSTEM_ODE)
+  pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)   # ODE ships no CMake config on Debian
+  add_library(dtgrasp_ode ALIAS PkgConfig::ODE)
+else()
+  if(NOT EXISTS "${DTGRASP_ODE_PREFIX}/lib/libode.a" OR NOT EXISTS "${DTGRASP_ODE_PREFIX}/include/ode/ode.h")
+    message(FATAL_ERROR "ODE with thread-local collision caches not found in ${DTGRASP_ODE_PREFIX}: "
+                        "run scripts/bootstrap (it runs scripts/build-ode), or configure with "
+                        "-DDTGRASP_SYSTEM_ODE=ON to use Debian's libode-dev (apt-get install libode-dev)")
+  endif()
+  add_library(dtgrasp_ode STATIC IMPORTED)
+  set_target_properties(dtgrasp_ode PROPERTIES
+    IMPORTED_LOCATION "${DTGRASP_ODE_PREFIX}/lib/libode.a"
+    INTERFACE_INCLUDE_DIRECTORIES "${DTGRASP_ODE_PREFIX}/include"
+    INTERFACE_LINK_LIBRARIES "Threads::Threads;m")   # ode.pc's Libs.private: -lstdc++ -lm
+endif()
 find_package(Qhull REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(octomap REQUIRED)

@@ -7,12 +7,14 @@
 # Stage 1 builds with the same scripts as a developer machine; stage 2 holds only the
 # installed tree and the runtime shared libraries it links (checked with ldd below).
 
-# Stage "toolchain": every Debian package the project builds with (apt-get), a stage of
-# its own that only a change of scripts/bootstrap rebuilds (a source change rebuilds
-# from stage "build" on); scripts/test-compose tags it to keep it as the cache.
+# Stage "toolchain": every Debian package the project builds with (apt-get) and ODE with
+# thread-local collision caches (scripts/build-ode, into /src/.deps/ode; the build
+# context leaves a host's .deps out), a stage of its own that only a change of these two
+# scripts rebuilds (a source change rebuilds from stage "build" on); scripts/test-compose
+# tags it to keep it as the cache.
 FROM debian:bookworm AS toolchain
 WORKDIR /src
-COPY scripts/bootstrap scripts/bootstrap
+COPY scripts/bootstrap scripts/build-ode scripts/
 RUN scripts/bootstrap
 
 FROM toolchain AS build
@@ -28,7 +30,8 @@ RUN DTGRASP_BUILD_DIR=/src/build DTGRASP_CMAKE_ARGS="-DDTGRASP_BUILD_TESTS=OFF" 
 FROM debian:bookworm
 # The shared libraries the binaries need (readelf -d NEEDED -> dpkg -S), no -dev
 # package; apt-get pulls in what these need in turn. libc6, libgcc-s1 and libstdc++6
-# are in the base image already and listed for completeness.
+# are in the base image already and listed for completeness. ODE is linked statically
+# (scripts/build-ode), so no libode.
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libc6 \
@@ -36,7 +39,6 @@ RUN apt-get update \
       libstdc++6 \
       libddsc0debian \
       libassimp5 \
-      libode8 \
       libprotobuf32 \
       libqhull-r8.0 \
       liburdfdom-model3.0 \

@@ -3,3 +3,9 @@
 add_executable(planner_bench planner_bench.cpp)
 target_link_libraries(planner_bench PRIVATE dtgrasp::planner dtgrasp::sim dtgrasp::superquadric dtgrasp::objects
                       dtgrasp::geometry dtgrasp::hand dtgrasp::math Threads::Threads)
+
+# threads_bench: plan with 1 thread and with N side by side (issue 12, item 3): the ratio,
+# and that the plans are bitwise equal.
+add_executable(threads_bench threads_bench.cpp)
+target_link_libraries(threads_bench PRIVATE dtgrasp::planner dtgrasp::sim dtgrasp::superquadric dtgrasp::objects
+                      dtgrasp::hand)

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <mutex>
+#include <numeric>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -414,8 +415,16 @@ namespace {
 // The volume needs the full 6-D hull (qhull): seconds for a grasp with many contacts, so
 // only for the reported grasps, on the pool.
 void AddVolumes(const sim::SimModel& model, PlanResult& result, internal::WorkerPool& pool) {
-  pool.Run(result.grasps.size(), [&](std::size_t i) {
-    Grasp& g = result.grasps[i];
+  // A volume's 6-D hull costs steeply more with more contacts (on the mug 11 contacts take
+  // 0.04 s, 44 take 0.68 s); the threads take the costliest first, so that no long one is
+  // left to run alone at the end. Each volume is independent: the order changes no value.
+  std::vector<std::size_t> order(result.grasps.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return result.grasps[a].result.contacts.size() > result.grasps[b].result.contacts.size();
+  });
+  pool.Run(order.size(), [&](std::size_t k) {
+    Grasp& g = result.grasps[order[k]];
     g.volume = sim::GraspQuality(model, g.result.contacts, g.request.mu, g.request.quality_method, true).volume;
     g.result.volume = g.volume;
   });

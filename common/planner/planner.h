@@ -43,10 +43,10 @@ enum class Mode {
   kLevel,   ///< the decomposition at one level k (k nodes)
 };
 
-/// Most simulation threads PlannerConfig::threads may ask for. The triangle-mesh queries
-/// are serialised (sim/sim.h), so more threads than cores do not simulate faster but
-/// slower: each thread that simulates builds its own copy of the mesh's collision tree
-/// (about 70 ms for 40 000 triangles, serialised too) and they all contend for the lock.
+/// Most simulation threads PlannerConfig::threads may ask for. More threads than cores
+/// do not simulate faster but slower: each thread that simulates builds its own copy of
+/// the mesh's collision tree (about 70 ms for 40 000 triangles), and with an ODE that
+/// serialises the mesh queries (sim::MeshQueriesRunInParallel) they contend for its lock.
 inline constexpr int kMaxThreads = 64;
 
 /// Configuration of one planning job. Plain data with defaults (docs/conventions.md §8).

@@ -20,7 +20,7 @@ namespace dtgrasp::planner::internal {
 /// A fixed set of threads running one batch of jobs at a time. Each thread builds its own
 /// sim::SimData lazily, on the first job of a batch that needs one, so a pool with more
 /// threads than jobs builds only as many as it uses (building one is O(n log n) in the
-/// mesh's triangles and serialised on ODE's trimesh lock). With threads <= 1 the jobs run
+/// mesh's triangles; serialised where ODE serialises the mesh queries). With threads <= 1 the jobs run
 /// on the caller's thread.
 class WorkerPool {
  public:

@@ -10,4 +10,4 @@ add_library(dtgrasp::sim ALIAS dtgrasp_sim)
 target_include_directories(dtgrasp_sim PUBLIC ${PROJECT_SOURCE_DIR}/common)
 target_link_libraries(dtgrasp_sim
   PUBLIC dtgrasp::hand dtgrasp::geometry dtgrasp::quality Eigen3::Eigen
-  PRIVATE PkgConfig::ODE Threads::Threads)
+  PRIVATE dtgrasp_ode Threads::Threads)

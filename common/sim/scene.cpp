@@ -9,6 +9,15 @@
 
 #include "sim/overlap.h"
 
+namespace dtgrasp::sim {
+
+bool MeshQueriesRunInParallel() {
+  static const bool parallel = dCheckConfiguration("ODE_EXT_mt_collisions") != 0;
+  return parallel;
+}
+
+}  // namespace dtgrasp::sim
+
 namespace dtgrasp::sim::internal {
 
 void EnsureOdeForThisThread() {
@@ -24,15 +33,27 @@ void EnsureOdeForThisThread() {
   }
 }
 
-// Debian's ODE 0.16 is built without ODE_EXT_mt_collisions (no OU thread-local
-// storage): every trimesh query goes through one process-wide cache of OPCODE colliders.
-// Trimesh queries, and building and destroying trimesh data, are serialised on this
-// mutex; everything else (box-box tests, the approach and closing logic, contacts, ε)
-// runs in parallel.
+// ODE keeps its OPCODE colliders (the trimesh queries' working state) in one cache. Built
+// with thread-local storage (--enable-ou, as scripts/build-ode builds it) each thread has
+// its own, allocated by dAllocateODEDataForThread, and ODE reports ODE_EXT_mt_collisions;
+// built without it (Debian's libode8) all threads share one, and the trimesh queries, and
+// building and destroying trimesh data, are serialised on this mutex. Everything else
+// (box-box tests, the approach and closing logic, contacts, ε) runs in parallel either way.
 std::mutex& TrimeshMutex() {
   static std::mutex mutex;
   return mutex;
 }
+
+// Holds TrimeshMutex for its scope, but only where ODE shares the collider cache.
+class MeshQueryLock {
+ public:
+  MeshQueryLock() {
+    if (!MeshQueriesRunInParallel()) lock_ = std::unique_lock(TrimeshMutex());
+  }
+
+ private:
+  std::unique_lock<std::mutex> lock_;
+};
 
 namespace {
 
@@ -103,7 +124,7 @@ struct Scene::Ode {
   std::vector<dContactGeom> buffer = std::vector<dContactGeom>(kMaxContacts);
 
   ~Ode() {
-    std::lock_guard lock(TrimeshMutex());
+    MeshQueryLock lock;
     for (ShapeGeoms& s : shapes) {
       if (s.geom) dGeomDestroy(s.geom);
       if (s.inflated) dGeomDestroy(s.inflated);
@@ -119,7 +140,7 @@ Scene::Scene(const SimModel& model) : ode_(std::make_unique<Ode>()) {
   const auto& v = model.ode_vertices();
   const auto& idx = model.ode_indices();
   ode_->triangles = static_cast<std::uint32_t>(idx.size() / 3);
-  std::lock_guard lock(TrimeshMutex());
+  MeshQueryLock lock;
   ode_->mesh_data = dGeomTriMeshDataCreate();
   static_assert(sizeof(dTriIndex) == sizeof(std::uint32_t), "ODE built with 16-bit trimesh indices");
   dGeomTriMeshDataBuildDouble(ode_->mesh_data, v.data(), 3 * sizeof(double), static_cast<int>(v.size() / 3),
@@ -176,7 +197,7 @@ bool Scene::LinkHitsObject(std::size_t link) {
     dGeomID g = ode_->shapes[static_cast<std::size_t>(i)].geom;
     ++queries;
     if (!AabbOverlap(g, ode_->object)) continue;
-    std::lock_guard lock(TrimeshMutex());
+    MeshQueryLock lock;
     if (dCollide(ode_->object, g, 1 | CONTACTS_UNIMPORTANT, ode_->buffer.data(), sizeof(dContactGeom)) > 0) return true;
   }
   return false;
@@ -206,7 +227,7 @@ void Scene::InflatedContacts(std::size_t link, std::vector<RawContact>& out) {
     if (!AabbOverlap(g, ode_->object)) continue;
     int n = 0;
     {
-      std::lock_guard lock(TrimeshMutex());
+      MeshQueryLock lock;
       n = dCollide(ode_->object, g, kMaxContacts | CONTACTS_UNIMPORTANT, ode_->buffer.data(), sizeof(dContactGeom));
     }
     for (int k = 0; k < n; ++k) {
@@ -225,7 +246,7 @@ double Scene::Penetration(std::size_t link) {
     if (!AabbOverlap(g, ode_->object)) continue;
     int n = 0;
     {
-      std::lock_guard lock(TrimeshMutex());
+      MeshQueryLock lock;
       n = dCollide(ode_->object, g, kMaxContacts, ode_->buffer.data(), sizeof(dContactGeom));
     }
     for (int k = 0; k < n; ++k) depth = std::max(depth, static_cast<double>(ode_->buffer[static_cast<std::size_t>(k)].depth));
@@ -241,7 +262,7 @@ bool Scene::Inside(const Eigen::Vector3d& p_O) {
   ++queries;
   int n = 0;
   {
-    std::lock_guard lock(TrimeshMutex());
+    MeshQueryLock lock;
     n = dCollide(ode_->object, ode_->ray, kMaxContacts, ode_->buffer.data(), sizeof(dContactGeom));
   }
   std::vector<double> t(static_cast<std::size_t>(n));

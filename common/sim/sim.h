@@ -13,10 +13,10 @@
 // Threading (docs/conventions.md §6): SimModel is immutable and shared; each thread owns a SimData
 // (its ODE geoms) and calls Evaluate with it. Evaluate is deterministic: the same model
 // and request give bitwise the same result, on any thread, whatever ran before.
-// Debian's ODE 0.16 is built without thread-local collision caches (no
-// ODE_EXT_mt_collisions), so the triangle-mesh queries themselves are serialised on a
-// process-wide mutex: threads are safe but the mesh queries do not run in parallel
-// (worker processes do).
+// The mesh queries run in parallel when ODE has thread-local collision caches
+// (ODE_EXT_mt_collisions), as the ODE that scripts/build-ode builds does; with Debian's
+// libode8 (-DDTGRASP_SYSTEM_ODE=ON) they are serialised on a process-wide mutex: threads
+// are still safe and give the same results, but do not run the mesh queries in parallel.
 //
 // Frames (common/math/NOTATION.md): O object (the mesh's frame), H hand (palm; approach
 // along the hand's approach axis, +z_H for the Barrett), L a link.
@@ -38,6 +38,11 @@
 #include "sim/obstacles.h"
 
 namespace dtgrasp::sim {
+
+/// Whether the linked ODE runs triangle-mesh queries of several threads at once (it has
+/// ODE_EXT_mt_collisions); if not, they are serialised and threads do not speed the
+/// simulation up.
+bool MeshQueriesRunInParallel();
 
 /// The hand and one object, immutable; share it between threads.
 class SimModel {

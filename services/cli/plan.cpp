@@ -80,8 +80,11 @@ void RegisterPlan(CLI::App& app) {
     if (const unsigned cores = std::thread::hardware_concurrency();
         cores > 0 && static_cast<unsigned>(config.threads) > cores) {
       Warn("--threads " + std::to_string(config.threads) + " is more than the " + std::to_string(cores) +
-           " hardware threads: the simulations will not run faster but slower (the mesh queries are "
-           "serialised)");
+           " hardware threads: the simulations will not run faster, only share the cores");
+    }
+    if (config.threads > 1 && !sim::MeshQueriesRunInParallel()) {
+      Warn("this build links an ODE without thread-local collision caches (DTGRASP_SYSTEM_ODE): the mesh "
+           "queries of the " + std::to_string(config.threads) + " threads are serialised");
     }
     PrepareOutputDir(opts->output);
     const auto hand = LoadHand(opts->hand);

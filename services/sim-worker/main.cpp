@@ -4,8 +4,8 @@
 // config) from the request topic, which is transient-local, so a worker started late
 // joins a running job; reads the WorkAssignments of its own partition (worker-<id>),
 // evaluates each batch with planner::EvaluateCandidate on the original mesh (one model
-// per job, one SimData, one thread: ODE's trimesh queries are serialised in a process,
-// so one worker per core is the unit of scale) and publishes the SimResults. Announces
+// per job, one SimData, one thread, so one worker per core is the unit of scale) and
+// publishes the SimResults. Announces
 // itself on WorkerStatus about every 250 ms (slots = batches it holds at once) and
 // disposes its status on a clean exit. A candidate whose simulation throws (a request
 // the hand cannot do) fails the job with a JobStatus naming it. A job that names an

@@ -31,7 +31,7 @@ struct TextFile {
 std::string Relative(const fs::path& p) { return p.lexically_relative(kSource).generic_string(); }
 
 // The repository's text files: everything under the source tree but version control,
-// build trees and binary files.
+// build trees, .deps (what scripts/build-ode downloads and builds) and binary files.
 const std::vector<TextFile>& Files() {
   static const std::vector<TextFile> files = [] {
     std::vector<TextFile> out;
@@ -39,7 +39,8 @@ const std::vector<TextFile>& Files() {
       const fs::path& p = it->path();
       const std::string name = p.filename().string();
       if (it->is_directory()) {
-        if (name == ".git" || name.rfind("build", 0) == 0 || fs::equivalent(p, kBinary)) it.disable_recursion_pending();
+        if (name == ".git" || name.rfind("build", 0) == 0 || p == kSource / ".deps" || fs::equivalent(p, kBinary))
+          it.disable_recursion_pending();
         continue;
       }
       if (!it->is_regular_file() || name == ".git") continue;

@@ -425,6 +425,16 @@ TEST(SimTest, ACavityKeepsTheCentreOfMassTheFileHas) {
   EXPECT_EQ(model.max_radius(), file.max_radius);
 }
 
+TEST(SimTest, TheLinkedOdeRunsMeshQueriesInParallel) {
+#ifdef DTGRASP_SYSTEM_ODE
+  GTEST_SKIP() << "built with Debian's libode (DTGRASP_SYSTEM_ODE): mesh queries are serialised";
+#else
+  // scripts/build-ode's ODE has thread-local collider caches; without them threads
+  // would share one cache and the queries must stay behind the mutex.
+  EXPECT_TRUE(MeshQueriesRunInParallel());
+#endif
+}
+
 TEST(SimTest, DeterministicRepeatedAndAcrossThreads) {
   const Case c = CylinderCase();
   const SimModel model(Barrett(), c.make());
