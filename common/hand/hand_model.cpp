@@ -145,6 +145,7 @@ void HandModel::ForwardKinematics(const std::vector<double>& joint_values,
     const Joint& j = joints_[ji];
     Eigen::Isometry3d X_PC = j.X_PJ;
     if (j.type == JointType::kRevolute) X_PC.rotate(Eigen::AngleAxisd(joint_values[ji], j.axis_J));
+    if (j.type == JointType::kPrismatic) X_PC.translate(joint_values[ji] * j.axis_J);
     X_HL[l] = X_HL[static_cast<std::size_t>(j.parent_link)] * X_PC;
   }
 }
@@ -286,6 +287,7 @@ class HandLoader {
     const std::string urdf_name = String(Required(root, "urdf", "config"), "urdf");
     urdf_path_ = config_.parent_path() / urdf_name;
     LoadUrdf(m);
+    ResolveMimics(m);
     m.name_ = root["name"] ? String(root["name"], "name") : urdf_model_name_;
 
     const std::string palm = String(Required(root, "palm_link", "config"), "palm_link");
@@ -301,6 +303,7 @@ class HandLoader {
     s.max_travel = NumberOr(root, "max_travel", s.max_travel, 0.0, 10.0, true);
     s.contact_threshold = NumberOr(root, "contact_threshold", s.contact_threshold, 0.0, 0.005, true);
     s.contact_merge_distance = NumberOr(root, "contact_merge_distance", s.contact_merge_distance, 0.0, 0.05, false);
+    s.tcp_depth = NumberOr(root, "tcp_depth", s.tcp_depth, 0.0, 1.0, false);
 
     std::vector<int> owner(m.joints_.size(), -1);  // DOF using each joint (-2 = spread)
     if (const YAML::Node spread = root["spread"]) {
@@ -323,6 +326,8 @@ class HandLoader {
       m.fingers_.push_back(ParseDof(m, fingers[f], "fingers[" + std::to_string(f) + "]",
                                     static_cast<int>(f), owner, true));
     }
+
+    AddMimicJoints(m, owner);
 
     // Which finger moves each link: the nearest finger joint on its path to the root.
     m.finger_of_link_.assign(m.links_.size(), -1);
@@ -397,7 +402,7 @@ class HandLoader {
       const int ji = m.FindJoint(jname);
       if (ji < 0) Fail(w + ": unknown joint '" + jname + "' (not in " + urdf_path_.string() + ")");
       const Joint& j = m.joints_[static_cast<std::size_t>(ji)];
-      if (j.type != JointType::kRevolute) Fail(w + ": joint '" + jname + "' is fixed");
+      if (j.type == JointType::kFixed) Fail(w + ": joint '" + jname + "' is fixed");
       if (owner[static_cast<std::size_t>(ji)] != -1) Fail(w + ": joint '" + jname + "' is already in a DOF");
       owner[static_cast<std::size_t>(ji)] = id;
       DofJoint dj;
@@ -433,6 +438,39 @@ class HandLoader {
       Fail(msg.str());
     }
     return dof;
+  }
+
+  // A joint with <mimic> that no DOF lists follows its master's DOF at ratio multiplier x
+  // the master's ratio. In a closing DOF it must lie on the finger's chain after the DOF's
+  // joints (a DOF closes from the palm outwards); a jaw on a branch of its own is a DOF of
+  // its own in the grasp config.
+  void AddMimicJoints(HandModel& m, std::vector<int>& owner) const {
+    for (std::size_t ji = 0; ji < m.joints_.size(); ++ji) {
+      const Joint& j = m.joints_[ji];
+      if (j.mimic < 0 || owner[ji] != -1) continue;
+      const std::string w = urdf_path_.string() + ": joint '" + j.name + "': mimic";
+      const Joint& master = m.joints_[static_cast<std::size_t>(j.mimic)];
+      const int o = owner[static_cast<std::size_t>(j.mimic)];
+      if (o == -1) continue;  // the master is in no DOF: both stay at 0
+      Dof& dof = o == -2 ? m.spread_ : m.fingers_[static_cast<std::size_t>(o)];
+      const auto it = std::find_if(dof.joints.begin(), dof.joints.end(),
+                                   [&](const DofJoint& d) { return d.joint == j.mimic; });
+      DofJoint dj;
+      dj.joint = static_cast<int>(ji);
+      dj.ratio = j.mimic_multiplier * it->ratio;
+      if (o >= 0 && !IsDescendant(m, dj.joint, dof.joints.back().joint))
+        throw HandError(w + ": it follows '" + master.name + "' of closing DOF '" + dof.name +
+                        "' but is not on that finger's chain after it; give it a DOF of its own in " +
+                        config_.string());
+      double lo = j.lower / dj.ratio, hi = j.upper / dj.ratio;
+      if (lo > hi) std::swap(lo, hi);
+      dof.lower = std::max(dof.lower, lo);
+      dof.upper = std::min(dof.upper, hi);
+      if (!(dof.lower < dof.upper))
+        throw HandError(w + ": its limits over the ratio leave DOF '" + dof.name + "' no range");
+      dof.joints.push_back(dj);
+      owner[ji] = o;
+    }
   }
 
   static int ParentLink(const HandModel& m, int link) {
@@ -475,12 +513,16 @@ class HandLoader {
             j.type = JointType::kFixed;
             break;
           case urdf::Joint::REVOLUTE:
-          case urdf::Joint::CONTINUOUS: {
-            j.type = JointType::kRevolute;
+          case urdf::Joint::CONTINUOUS:
+          case urdf::Joint::PRISMATIC: {
+            const bool prismatic = ujoint->type == urdf::Joint::PRISMATIC;
+            j.type = prismatic ? JointType::kPrismatic : JointType::kRevolute;
             const Eigen::Vector3d axis(ujoint->axis.x, ujoint->axis.y, ujoint->axis.z);
             if (!axis.allFinite() || axis.norm() < 1e-9)
               throw HandError(urdf_path_.string() + ": joint '" + j.name + "': bad axis");
             j.axis_J = axis.normalized();
+            if (prismatic && !ujoint->limits)  // (urdfdom refuses it already)
+              throw HandError(urdf_path_.string() + ": joint '" + j.name + "': a prismatic joint needs <limit>");
             if (ujoint->type == urdf::Joint::CONTINUOUS || !ujoint->limits) {
               j.lower = -std::numeric_limits<double>::infinity();
               j.upper = std::numeric_limits<double>::infinity();
@@ -494,7 +536,19 @@ class HandLoader {
           }
           default:
             throw HandError(urdf_path_.string() + ": joint '" + j.name +
-                            "': unsupported type (only revolute, continuous and fixed joints)");
+                            "': unsupported type (only revolute, continuous, prismatic and fixed joints)");
+        }
+        if (ujoint->mimic) {
+          if (j.type == JointType::kFixed)
+            throw HandError(urdf_path_.string() + ": joint '" + j.name + "': mimic on a fixed joint");
+          const double mult = ujoint->mimic->multiplier, offset = ujoint->mimic->offset;
+          if (!std::isfinite(mult) || mult == 0.0)
+            throw HandError(urdf_path_.string() + ": joint '" + j.name + "': mimic multiplier must be finite and non-zero");
+          if (offset != 0.0)
+            throw HandError(urdf_path_.string() + ": joint '" + j.name + "': mimic offset " + std::to_string(offset) +
+                            " is not supported (only 0)");
+          j.mimic_multiplier = mult;
+          mimic_names_.emplace_back(m.joints_.size(), ujoint->mimic->joint_name);
         }
         link.parent_joint = static_cast<int>(m.joints_.size());
         m.joints_.push_back(j);
@@ -544,6 +598,26 @@ class HandLoader {
     }
   }
 
+  // After LoadUrdf: each mimic joint's master, by name.
+  void ResolveMimics(HandModel& m) const {
+    for (const auto& [ji, name] : mimic_names_) {
+      Joint& j = m.joints_[ji];
+      const int master = m.FindJoint(name);
+      const std::string w = urdf_path_.string() + ": joint '" + j.name + "': mimic";
+      if (master < 0) throw HandError(w + ": unknown joint '" + name + "'");
+      const Joint& mj = m.joints_[static_cast<std::size_t>(master)];
+      if (master == static_cast<int>(ji) || mj.type == JointType::kFixed)
+        throw HandError(w + ": joint '" + name + "' cannot be followed (itself or fixed)");
+      if (mj.type != j.type) throw HandError(w + ": joint '" + name + "' is of another type");
+      j.mimic = master;
+    }
+    for (const auto& [ji, name] : mimic_names_) {
+      if (m.joints_[static_cast<std::size_t>(m.joints_[ji].mimic)].mimic >= 0)
+        throw HandError(urdf_path_.string() + ": joint '" + m.joints_[ji].name + "': mimic: joint '" + name +
+                        "' itself follows another (chains of mimic joints are not supported)");
+    }
+  }
+
   static void ComputeReach(HandModel& m) {
     // Bound on the distance from joint j's origin to any point it moves: the sum of
     // joint-origin offsets down the tree plus each shape's bounding radius.
@@ -574,17 +648,22 @@ class HandLoader {
       if (l == 0) break;
       const Joint& j = m.joints_[static_cast<std::size_t>(m.links_[l].parent_joint)];
       const std::size_t p = static_cast<std::size_t>(j.parent_link);
-      reach[p] = std::max(reach[p], j.X_PJ.translation().norm() + reach[l]);
+      // A prismatic joint carries its child up to its farthest limit away.
+      const double travel = j.type == JointType::kPrismatic ? std::max(std::abs(j.lower), std::abs(j.upper)) : 0.0;
+      reach[p] = std::max(reach[p], j.X_PJ.translation().norm() + travel + reach[l]);
     }
     m.joint_reach_.assign(m.joints_.size(), 0.0);
     for (std::size_t ji = 0; ji < m.joints_.size(); ++ji)
-      m.joint_reach_[ji] = reach[static_cast<std::size_t>(m.joints_[ji].child_link)];
+      m.joint_reach_[ji] = m.joints_[ji].type == JointType::kPrismatic
+                               ? 1.0
+                               : reach[static_cast<std::size_t>(m.joints_[ji].child_link)];
     m.reach_ = nl > 0 ? reach[0] : 0.0;  // from the root link's origin; Load adds |p_HR|
   }
 
   std::filesystem::path config_;
   std::filesystem::path urdf_path_;
   std::string urdf_model_name_;
+  std::vector<std::pair<std::size_t, std::string>> mimic_names_;  // joint index, master's name
 };
 
 HandModel HandModel::Load(const std::filesystem::path& config_yaml) { return HandLoader(config_yaml).Load(); }

@@ -47,7 +47,7 @@ struct Link {
   std::vector<Shape> shapes;
 };
 
-enum class JointType { kFixed, kRevolute };
+enum class JointType { kFixed, kRevolute, kPrismatic };
 
 struct Joint {
   std::string name;
@@ -56,12 +56,19 @@ struct Joint {
   int child_link = -1;   ///< its frame is the joint frame J
   /// J in the parent link's frame at joint value 0 (URDF origin).
   Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();
-  Eigen::Vector3d axis_J = Eigen::Vector3d::UnitZ();  ///< unit rotation axis in J (revolute)
-  double lower = 0.0;  ///< joint limits, rad (0 for fixed joints)
+  /// Unit axis in J: of rotation (revolute), of translation (prismatic).
+  Eigen::Vector3d axis_J = Eigen::Vector3d::UnitZ();
+  double lower = 0.0;  ///< joint limits: rad (revolute), m (prismatic); 0 for fixed joints
   double upper = 0.0;
+  /// URDF <mimic>: the joint this one follows (index into joints(); -1: none), value =
+  /// mimic_multiplier * that joint's value. A mimic joint no DOF of the grasp config lists
+  /// is driven by its master's DOF at ratio mimic_multiplier x the master's ratio.
+  int mimic = -1;
+  double mimic_multiplier = 1.0;
 };
 
-/// One joint of a DOF: joint value = ratio * DOF value (until the joint breaks away).
+/// One joint of a DOF: joint value = ratio * DOF value (until the joint breaks away). DOF
+/// values are in the joints' units: rad for revolute joints, m for prismatic ones.
 struct DofJoint {
   int joint = -1;          ///< index into HandModel::joints()
   double ratio = 1.0;      ///< finite, non-zero
@@ -75,7 +82,7 @@ struct DofJoint {
 struct Dof {
   std::string name;
   std::vector<DofJoint> joints;
-  double lower = 0.0;  ///< DOF range, rad: the tightest joint limit / ratio over its joints
+  double lower = 0.0;  ///< DOF range (rad or m): the tightest joint limit / ratio over its joints
   double upper = 0.0;
 };
 
@@ -84,10 +91,15 @@ struct GraspSettings {
   Eigen::Vector3d approach_axis_H = Eigen::Vector3d::UnitZ();  ///< unit, in H
   Eigen::Vector3d thumb_axis_H = -Eigen::Vector3d::UnitY();   ///< unit, in H, orthogonal to approach
   double spread_preset = 0.0;             ///< rad, within the spread DOF's range
-  double close_step = 0.01;               ///< rad of DOF per closing step, (0, 0.1]
+  double close_step = 0.01;               ///< DOF per closing step (rad, or m for prismatic DOFs), (0, 0.1]
   double max_travel = 0.15;               ///< m, longest approach, > 0
   double contact_threshold = 0.0002;      ///< m, (0, 0.005]
   double contact_merge_distance = 0.003;  ///< m, [0, 0.05]
+  /// m along approach_axis from H's origin to the point a candidate's standoff is measured
+  /// from, [0, 1]: 0 for the Barrett (GraspIt!'s standoff is from the palm), the tool
+  /// centre point between the jaws for a parallel gripper, whose fingers stand that far
+  /// ahead of its frame.
+  double tcp_depth = 0.0;
 };
 
 /// Per-evaluation state of a hand (docs/conventions.md §6): joint values and which joints
@@ -134,7 +146,8 @@ class HandModel {
   /// Smallest Thickness() over every shape of the hand, m.
   double thinnest_shape() const { return thinnest_; }
   /// For each joint: the farthest any point of the shapes it moves lies from its axis, m
-  /// (a point of those shapes moves at most reach * |dtheta|).
+  /// (a point of those shapes moves at most reach * |dtheta|); 1 for a prismatic joint
+  /// (every point moves by |dq|).
   const std::vector<double>& joint_reach() const { return joint_reach_; }
   /// The farthest any point of the hand's shapes can lie from H's origin, in any joint
   /// configuration, m (a bound: joint-origin offsets plus shape radii): every point of

@@ -103,7 +103,7 @@ std::vector<Candidate> GenerateCandidates(const superquadric::Superquadric& sq, 
       c.thumb_O = thumb_O;
       c.X_OH = Eigen::Isometry3d::Identity();
       c.X_OH.linear() = HandRotation(settings, approach_O, thumb_O);
-      c.X_OH.translation() = samples[i].p_O + config.standoff * nhat_OA;
+      c.X_OH.translation() = samples[i].p_O + (config.standoff + settings.tcp_depth) * nhat_OA;
       c.spread = spread;
       out.push_back(c);
     }

@@ -81,8 +81,8 @@ struct Candidate {
   Eigen::Vector3d nhat_OA = Eigen::Vector3d::UnitZ();  ///< outward unit normal of the superquadric at A, in O
   Eigen::Vector3d approach_O = -Eigen::Vector3d::UnitZ();  ///< = -nhat_OA: where the hand moves, in O
   Eigen::Vector3d thumb_O = Eigen::Vector3d::UnitX();      ///< unit, orthogonal to approach_O, in O
-  /// Start pose of the hand: origin at p_OA + standoff nhat_OA; approach_axis_H maps to
-  /// approach_O, thumb_axis_H to thumb_O (a proper rotation).
+  /// Start pose of the hand: origin at p_OA + (standoff + the hand's tcp_depth) nhat_OA;
+  /// approach_axis_H maps to approach_O, thumb_axis_H to thumb_O (a proper rotation).
   Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();
   double spread = 0.0;  ///< rad
   /// Made by refinement (planner/refine.h) from the candidate with this id, not generated.

@@ -211,7 +211,7 @@ Eigen::AlignedBox3d SimulationRegion(const hand::HandModel& hand, const superqua
     region.extend(sq.X_OS.translation() + half);
   }
   if (region.isEmpty()) throw std::invalid_argument("SimulationRegion: the tree has no nodes");
-  double grow = config.candidates.standoff + ReachRadius(hand, config);
+  double grow = config.candidates.standoff + hand.settings().tcp_depth + ReachRadius(hand, config);
   // Refinement moves a start off its candidate's: across the approach by up to
   // bound x step_position on each of two axes, backed off by bound x step_standoff (its
   // tilt turns the start about A, keeping the distance).

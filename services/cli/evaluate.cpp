@@ -71,11 +71,13 @@ void PrintText(const sim::SimModel& model, const sim::EvalResult& r, std::ostrea
   out << "final pose    p " << Vec(r.X_OH.translation()) << " m  q (" << std::setprecision(5) << q.w() << ", "
       << q.x() << ", " << q.y() << ", " << q.z() << ")  after " << std::setprecision(4) << r.approach_distance
       << " m of approach\n";
-  out << "joints (deg) ";
+  out << "joints       ";  // revolute in degrees, prismatic in millimetres
   const auto& joints = model.hand().joints();
   for (std::size_t j = 0; j < r.joint_values.size(); ++j) {
     if (joints[j].type == hand::JointType::kFixed) continue;
-    out << " " << joints[j].name << "=" << std::fixed << std::setprecision(1) << r.joint_values[j] * 180.0 / M_PI;
+    const bool prismatic = joints[j].type == hand::JointType::kPrismatic;
+    out << " " << joints[j].name << "=" << std::fixed << std::setprecision(1)
+        << r.joint_values[j] * (prismatic ? 1000.0 : 180.0 / M_PI) << (prismatic ? "mm" : "deg");
   }
   out.unsetf(std::ios::floatfield);
   out << "\nfingers      ";
@@ -113,7 +115,7 @@ void RegisterEvaluate(CLI::App& app) {
       ->check(CLI::IsMember({"m", "cm", "mm", "in"}))
       ->default_val("m");
   cmd->add_option("--mu", opts->mu, "Friction coefficient for the quality (rubber on plastic: 1.0)")->default_val(1.0);
-  cmd->add_option("--hand", opts->hand, "Hand grasp config (YAML); default the Barrett hand");
+  cmd->add_option("--hand", opts->hand, "Hand: a name (barrett, franka: hands/<name>/<name>.yaml) or a grasp config file (YAML); default barrett");
   cmd->add_flag("--volume", opts->volume, "Also compute the grasp wrench space volume");
   cmd->add_flag("--json", opts->json, "Print the result as JSON (the archive's GraspResult)");
   AddEnvironmentOptions(cmd, &opts->environment);

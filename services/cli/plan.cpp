@@ -66,7 +66,7 @@ void RegisterPlan(CLI::App& app) {
                       "; results do not depend on it")
       ->check(CLI::Range(0, planner::kMaxThreads))
       ->default_val(0);
-  cmd->add_option("--hand", opts->hand, "Hand grasp config (YAML); default the Barrett hand");
+  cmd->add_option("--hand", opts->hand, "Hand: a name (barrett, franka: hands/<name>/<name>.yaml) or a grasp config file (YAML); default barrett");
   cmd->add_option("-o,--output", opts->output, "Directory for grasps.json, grasps.pb and scene.glb");
   cmd->add_option("--cache", opts->cache_dir, "Decomposition cache directory");
   cmd->add_flag("--no-cache", opts->no_cache, "Neither read nor write the decomposition cache");

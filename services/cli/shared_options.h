@@ -32,9 +32,13 @@ inline CLI::Validator Unsigned() {
 inline void Warn(const std::string& message) { std::cerr << "dtgrasp: warning: " << message << "\n"; }
 
 /// The hand from --hand FILE, or the Barrett hand when FILE is empty.
-inline std::shared_ptr<const hand::HandModel> LoadHand(const std::string& file) {
-  return std::make_shared<const hand::HandModel>(
-      hand::HandModel::Load(file.empty() ? hand::HandConfigPath("barrett") : std::filesystem::path(file)));
+/// --hand: empty for the Barrett; a name without '/' or '.' (barrett, franka) for
+/// hands/<name>/<name>.yaml as the services resolve it; else a grasp config file.
+inline std::shared_ptr<const hand::HandModel> LoadHand(const std::string& hand_option) {
+  const bool name = !hand_option.empty() && hand_option.find_first_of("/.") == std::string::npos;
+  return std::make_shared<const hand::HandModel>(hand::HandModel::Load(
+      hand_option.empty() ? hand::HandConfigPath("barrett")
+                          : name ? hand::HandConfigPath(hand_option) : std::filesystem::path(hand_option)));
 }
 
 /// The cache in --cache DIR (or the default directory); none with --no-cache. A cache

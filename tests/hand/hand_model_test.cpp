@@ -279,5 +279,133 @@ TEST_F(BadConfigTest, BadUrdf) {
   DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(Write(yaml_, mesh)), HandError, "link 'palm': collision mesh");
 }
 
+
+// --- the Franka Hand: prismatic jaws ----------------------------------------------------
+
+const HandModel& Franka() {
+  static const HandModel hand = HandModel::Load(HandConfigPath("franka"));
+  return hand;
+}
+
+TEST(FrankaHandTest, LoadsTwoPrismaticJawsEachItsOwnClosingDof) {
+  const HandModel& h = Franka();
+  EXPECT_EQ(h.name(), "franka_hand");
+  ASSERT_EQ(h.links().size(), 3u);
+  ASSERT_EQ(h.fingers().size(), 2u);
+  EXPECT_TRUE(h.spread().joints.empty());
+  for (const Dof& dof : h.fingers()) {
+    ASSERT_EQ(dof.joints.size(), 1u) << dof.name;  // the YAML's own DOF overrides the URDF's <mimic>
+    const Joint& j = h.joints()[static_cast<std::size_t>(dof.joints[0].joint)];
+    EXPECT_EQ(j.type, JointType::kPrismatic);
+    EXPECT_DOUBLE_EQ(j.lower, 0.0);
+    EXPECT_DOUBLE_EQ(j.upper, 0.04);
+    EXPECT_DOUBLE_EQ(dof.lower, -0.04);  // ratio -1: open at the DOF's lower bound
+    EXPECT_DOUBLE_EQ(dof.upper, 0.0);
+    EXPECT_DOUBLE_EQ(h.joint_reach()[static_cast<std::size_t>(dof.joints[0].joint)], 1.0);
+  }
+  const int j2 = h.FindJoint("finger_joint2");
+  ASSERT_GE(j2, 0);
+  EXPECT_EQ(h.joints()[static_cast<std::size_t>(j2)].mimic, h.FindJoint("finger_joint1"));
+  EXPECT_DOUBLE_EQ(h.settings().tcp_depth, 0.1034);
+  EXPECT_DOUBLE_EQ(h.thinnest_shape(), 0.0038);  // the carriage sledge
+}
+
+TEST(FrankaHandTest, JawsSlideAlongYAndCloseToTheMiddle) {
+  const HandModel& h = Franka();
+  HandState s = h.MakeState(0.0);
+  const int left = h.FindLink("leftfinger"), right = h.FindLink("rightfinger");
+  // Open: each finger frame 40 mm out from the middle on y, at z = 58.4 mm.
+  std::vector<Eigen::Isometry3d> X = h.ForwardKinematics(s);
+  EXPECT_TRUE(X[left].translation().isApprox(Eigen::Vector3d(0, 0.04, 0.0584), 1e-12)) << X[left].translation();
+  EXPECT_TRUE(X[right].translation().isApprox(Eigen::Vector3d(0, -0.04, 0.0584), 1e-12)) << X[right].translation();
+  // The rubber tips' inner faces (7.58 mm - 7.6 mm from the finger frame, inwards) are
+  // then 80 mm apart: the stroke.
+  const Eigen::AlignedBox3d open = HandBounds(h, s.joint_values);
+  EXPECT_NEAR(open.max().z(), 0.0584 + 0.04525 + 0.00925, 1e-12);  // the tips' ends
+  // Closing by 15 mm each.
+  h.SetFinger(s, 0, -0.025);
+  h.SetFinger(s, 1, -0.025);
+  X = h.ForwardKinematics(s);
+  EXPECT_NEAR(X[left].translation().y(), 0.025, 1e-15);
+  EXPECT_NEAR(X[right].translation().y(), -0.025, 1e-15);
+  EXPECT_TRUE(X[right].linear().isApprox(Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix(), 1e-12));
+  // Beyond closed: clamped at the limit.
+  h.SetFinger(s, 0, 0.5);
+  EXPECT_DOUBLE_EQ(s.joint_values[static_cast<std::size_t>(h.FindJoint("finger_joint1"))], 0.0);
+}
+
+// A copy of the Franka description in a temp dir, edited by regexes.
+class BadGripperTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto src = HandsDir() / "franka";
+    yaml_ = ReadText(src / "franka.yaml");
+    urdf_ = ReadText(src / "franka.urdf");
+    ASSERT_FALSE(yaml_.empty());
+    ASSERT_FALSE(urdf_.empty());
+  }
+  std::filesystem::path Write(const std::string& yaml, const std::string& urdf) {
+    WriteText(dir_ / "gripper.yaml", yaml);
+    WriteText(dir_ / "franka.urdf", urdf);
+    return dir_ / "gripper.yaml";
+  }
+  static std::string Edit(const std::string& text, const std::string& pattern, const std::string& replacement) {
+    const std::string edited = std::regex_replace(text, std::regex(pattern), replacement);
+    EXPECT_NE(edited, text) << "pattern " << pattern << " did not match";
+    return edited;
+  }
+  testing::TempDir dir_;
+  std::string yaml_, urdf_;
+};
+
+TEST_F(BadGripperTest, CopyLoads) { EXPECT_NO_THROW(HandModel::Load(Write(yaml_, urdf_))); }
+
+TEST_F(BadGripperTest, APrismaticJointNeedsLimits) {
+  const std::string urdf =
+      Edit(urdf_, "<limit effort=\"100\" lower=\"0.0\" upper=\"0.04\" velocity=\"0.2\"/>\n    <mimic", "<mimic");
+  // urdfdom refuses it already; the message names the file and the joint.
+  DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(Write(yaml_, urdf)), HandError, "franka.urdf: cannot parse URDF");
+  DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(Write(yaml_, urdf)), HandError, "finger_joint2");
+}
+
+TEST_F(BadGripperTest, MimicErrorsNameTheJoint) {
+  DTGRASP_EXPECT_THROWS_MESSAGE(
+      HandModel::Load(Write(yaml_, Edit(urdf_, "<mimic joint=\"finger_joint1\"/>",
+                                        "<mimic joint=\"finger_joint1\" offset=\"0.01\"/>"))),
+      HandError, "joint 'finger_joint2': mimic offset");
+  DTGRASP_EXPECT_THROWS_MESSAGE(
+      HandModel::Load(Write(yaml_, Edit(urdf_, "<mimic joint=\"finger_joint1\"/>", "<mimic joint=\"finger_joint9\"/>"))),
+      HandError, "joint 'finger_joint2': mimic: unknown joint 'finger_joint9'");
+  // Left to its <mimic>, the right jaw would follow the left jaw's DOF, but it is not on
+  // that jaw's chain: the config must give it a DOF of its own.
+  const std::string one_dof = Edit(yaml_, "  - name: right\n    joints:\n      - \\{joint: finger_joint2, ratio: -1.0\\}\n", "");
+  DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(Write(one_dof, urdf_)), HandError,
+                                "joint 'finger_joint2': mimic: it follows 'finger_joint1' of closing DOF 'left'");
+}
+
+TEST_F(BadGripperTest, AMimicJointWithoutADofFollowsItsMastersSpreadDof) {
+  // Both jaws as one "spread" DOF (no closing DOF needs the chain rule there) and a
+  // dummy closing DOF: the mimic joint joins the spread at multiplier x ratio.
+  std::string yaml = Edit(yaml_, "  - name: right\n    joints:\n      - \\{joint: finger_joint2, ratio: -1.0\\}\n", "");
+  yaml = Edit(yaml, "fingers:\n  - name: left\n    joints:\n      - \\{joint: finger_joint1, ratio: -1.0\\}\n",
+              "spread:\n  joints:\n    - {joint: finger_joint1, ratio: 0.5}\nfingers:\n  - name: dummy\n    joints:\n"
+              "      - {joint: extra_joint, ratio: 1.0}\n");
+  const std::string urdf = Edit(
+      Edit(urdf_, "<mimic joint=\"finger_joint1\"/>", "<mimic joint=\"finger_joint1\" multiplier=\"2\"/>"),
+      "</robot>",
+      "  <link name=\"extra\"><collision><geometry><box size=\"0.01 0.01 0.01\"/></geometry></collision></link>\n"
+      "  <joint name=\"extra_joint\" type=\"revolute\"><parent link=\"hand\"/><child link=\"extra\"/>"
+      "<origin xyz=\"0.2 0 0\"/><axis xyz=\"0 0 1\"/><limit lower=\"0\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n"
+      "</robot>");
+  const HandModel h = HandModel::Load(Write(yaml, urdf));
+  ASSERT_EQ(h.spread().joints.size(), 2u);
+  EXPECT_EQ(h.spread().joints[1].joint, h.FindJoint("finger_joint2"));
+  EXPECT_DOUBLE_EQ(h.spread().joints[1].ratio, 1.0);  // 2 x 0.5
+  EXPECT_DOUBLE_EQ(h.spread().upper, 0.04);           // finger_joint2's 0.04 / 1.0 is the tighter bound
+  const HandState s = h.MakeState(0.03);
+  EXPECT_DOUBLE_EQ(s.joint_values[static_cast<std::size_t>(h.FindJoint("finger_joint1"))], 0.015);
+  EXPECT_DOUBLE_EQ(s.joint_values[static_cast<std::size_t>(h.FindJoint("finger_joint2"))], 0.03);
+}
+
 }  // namespace
 }  // namespace dtgrasp::hand

@@ -782,5 +782,47 @@ INSTANTIATE_TEST_SUITE_P(Objects, ProceduralObjectTest,
                                            "cylinder", "dumbbell", "l_bracket"),
                          [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
 
+
+// The Franka Hand (parallel jaws, hands/franka) on the same trees: greedy planning finds
+// force-closure grasps on every procedural object, and stable ones (ε >= 0.1) on all but
+// the sphere, which is 80 mm across, the jaws' whole stroke: they meet it only fully
+// open, at its equator's edge (best ε 0.09 over all levels).
+class GripperPlanTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(GripperPlanTest, GreedyFindsForceClosureAndStableGrasps) {
+  static const auto franka =
+      std::make_shared<const hand::HandModel>(hand::HandModel::Load(hand::HandConfigPath("franka")));
+  const Scene& scene = GetScene(GetParam());
+  const sim::SimModel model(franka, scene.model->mesh());
+  const PlannerConfig c = TestConfig(Mode::kGreedy);
+  const PlanResult r = Plan(model, scene.tree, c);
+  ASSERT_FALSE(r.grasps.empty());
+  ExpectStatsConsistent(r, c.threshold);
+  EXPECT_GT(r.stats.force_closure, 0u);
+  if (GetParam() != "sphere") {
+    EXPECT_GE(r.stats.distinct_stable, 1u);
+    EXPECT_GE(r.grasps.front().epsilon, 0.1);
+  }
+  // Every reported grasp has a jaw on the object: both jaws, or one jaw pressing the
+  // object against the hand's body (the L bracket's arm, its inside corner on the body:
+  // the other jaw closes on nothing and stops at its limit).
+  std::size_t both = 0;
+  for (const Grasp& g : r.grasps) {
+    const bool left = g.result.fingers[0].stop == sim::FingerStop::kContact;
+    const bool right = g.result.fingers[1].stop == sim::FingerStop::kContact;
+    EXPECT_TRUE(left || right) << g.rank;
+    both += left && right;
+  }
+  std::printf("[ %-9s ] franka greedy: simulated %zu, force closure %zu, distinct stable %zu, best eps %.3f, "
+              "both jaws on %zu of %zu reported\n",
+              GetParam().c_str(), r.stats.simulated, r.stats.force_closure, r.stats.distinct_stable,
+              r.stats.best_epsilon, both, r.grasps.size());
+}
+
+INSTANTIATE_TEST_SUITE_P(Objects, GripperPlanTest,
+                         ::testing::Values("glass", "bottle", "flask", "hourglass", "mug", "box", "sphere",
+                                           "cylinder", "superquadric", "dumbbell", "l_bracket"),
+                         [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
+
 }  // namespace
 }  // namespace dtgrasp::planner

@@ -593,5 +593,87 @@ TEST(SimTest, RequestSettingsChangeTheSimulation) {
   EXPECT_NEAR(Evaluate(model, data, req).epsilon, preset.epsilon, 1e-9);
 }
 
+
+// --- the Franka Hand: parallel jaws closing by translation ---------------------------------
+
+std::shared_ptr<const hand::HandModel> Franka() {
+  static const auto hand =
+      std::make_shared<const hand::HandModel>(hand::HandModel::Load(hand::HandConfigPath("franka")));
+  return hand;
+}
+
+// The gripper above the object, approaching along -z_O, its jaws closing along `jaws_O`.
+Eigen::Isometry3d FromAbove(const Eigen::Vector3d& jaws_O, double height) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d z_H = -Eigen::Vector3d::UnitZ(), y_H = jaws_O.normalized();
+  X.linear().col(0) = y_H.cross(z_H);
+  X.linear().col(1) = y_H;
+  X.linear().col(2) = z_H;
+  X.translation() = Eigen::Vector3d(0, 0, height);
+  return X;
+}
+
+struct JawCase {
+  std::string object;
+  Eigen::Vector3d jaws_O;
+  double half_width;  // of the object across the jaws, m
+};
+
+class GripperTest : public ::testing::TestWithParam<JawCase> {};
+
+TEST_P(GripperTest, BothJawsCloseOnTheSurfaceInForceClosure) {
+  const JawCase& c = GetParam();
+  const SimModel model(Franka(), objects::MakeObject(c.object));
+  SimData data(model);
+  EvalRequest req;
+  req.X_OH = FromAbove(c.jaws_O, 0.25);
+  req.mu = 1.0;
+  const EvalResult r = Evaluate(model, data, req);
+  ASSERT_EQ(r.status, EvalStatus::kGrasped);
+  ASSERT_EQ(r.fingers.size(), 2u);
+  EXPECT_EQ(r.fingers[0].stop, FingerStop::kContact);
+  EXPECT_EQ(r.fingers[1].stop, FingerStop::kContact);
+  // The palm came down on the top and the jaws stand where the sides are: each jaw's
+  // joint at the half width less the tip's inner face offset (7.58 - 7.6 mm = -0.02 mm),
+  // within the contact threshold and the bisection's tolerance.
+  const hand::HandModel& h = model.hand();
+  for (const char* j : {"finger_joint1", "finger_joint2"}) {
+    const double q = r.joint_values[static_cast<std::size_t>(h.FindJoint(j))];
+    EXPECT_NEAR(q, c.half_width + 0.00002, 0.0004) << j;
+  }
+  int left = 0, right = 0;
+  const int l = h.FindLink("leftfinger"), rl = h.FindLink("rightfinger");
+  for (const Contact& k : r.contacts) {
+    // On the surface: across the jaws at the half width (the cylinder's side too, where
+    // the flat jaw touches it along its line).
+    if (k.link == l || k.link == rl) {
+      EXPECT_NEAR(std::abs(k.p_OC.dot(c.jaws_O)), c.half_width, 0.001) << k.link_name;
+      (k.link == l ? left : right)++;
+    }
+  }
+  EXPECT_GT(left, 0);
+  EXPECT_GT(right, 0);
+  EXPECT_TRUE(r.force_closure);
+  EXPECT_GT(r.epsilon, 0.2);
+}
+
+INSTANTIATE_TEST_SUITE_P(Objects, GripperTest,
+                         ::testing::Values(JawCase{"box", Eigen::Vector3d::UnitX(), 0.03},
+                                           JawCase{"cylinder", Eigen::Vector3d::UnitY(), 0.035}),
+                         [](const auto& info) { return info.param.object; });
+
+TEST(GripperTest, AnObjectWiderThanTheStrokeIsNoGrasp) {
+  // The box is 90 mm across y, the jaws open 80 mm: the tips land on its top and close
+  // on nothing between them.
+  const SimModel model(Franka(), objects::MakeObject("box"));
+  SimData data(model);
+  EvalRequest req;
+  req.X_OH = FromAbove(Eigen::Vector3d::UnitY(), 0.25);
+  const EvalResult r = Evaluate(model, data, req);
+  EXPECT_FALSE(r.force_closure);
+  EXPECT_EQ(r.epsilon, 0.0);
+  for (const Contact& k : r.contacts) EXPECT_NEAR(k.p_OC.z(), 0.07, 1e-6) << "only the top is touched";
+}
+
 }  // namespace
 }  // namespace dtgrasp::sim
