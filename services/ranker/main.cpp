@@ -127,7 +127,15 @@ class Ranker {
       try {
         messages::Job job = messages::DecodeJobRequest(loan[0]);
         collector_.StartJob(id, job.config);
-        jobs_[id].job = std::move(job);
+        Job& j = jobs_[id];
+        j.job = std::move(job);
+        // A tree or a plan report that came before the request (each topic's history
+        // arrives on its own after a restart).
+        if (auto t = early_trees_.extract(id)) j.tree = std::move(t.mapped());
+        if (auto r = early_rounds_.extract(id)) {
+          j.rounds = r.mapped();
+          collector_.OnReport(r.mapped());
+        }
       } catch (const std::exception&) {
         // The decomposer fails it with the reason.
       }
@@ -136,9 +144,14 @@ class Ranker {
       if (!loan.info(0).valid_data) continue;
       const std::string id(transport::GetString(loan[0].job_id));
       const auto it = jobs_.find(id);
-      if (it == jobs_.end()) continue;
+      if (it == jobs_.end() && finished_.count(id) > 0) continue;
       try {
-        it->second.tree = messages::DecodeTree(loan[0]);
+        messages::TreeMessage tree = messages::DecodeTree(loan[0]);
+        if (it != jobs_.end()) {
+          it->second.tree = std::move(tree);
+        } else {
+          KeepEarly(early_trees_, id, std::move(tree));  // its request has not come yet
+        }
       } catch (const std::exception&) {
         // The candidates service fails it with the reason.
       }
@@ -149,7 +162,10 @@ class Ranker {
         try {
           const messages::PlanRounds r = messages::DecodePlanRounds(loan[i]);
           const auto it = jobs_.find(r.job_id);
-          if (it == jobs_.end()) continue;
+          if (it == jobs_.end()) {
+            if (finished_.count(r.job_id) == 0) KeepEarly(early_rounds_, r.job_id, r);  // before its request
+            continue;
+          }
           if (!it->second.rounds || it->second.rounds->rounds.size() != r.rounds.size()) {
             it->second.report_changed = Clock::now();
           }
@@ -177,6 +193,8 @@ class Ranker {
       for (std::size_t i = 0; i < loan.size(); ++i) {
         if (!loan.info(i).valid_data || !messages::Final(loan[i].state) || loan[i].state == dtgrasp_msg_JOB_DONE) continue;
         const std::string id(transport::GetString(loan[i].job_id));
+        early_trees_.erase(id);
+        early_rounds_.erase(id);
         if (jobs_.erase(id) > 0) {
           collector_.RemoveJob(id);
           finished_.insert(id);
@@ -354,6 +372,17 @@ class Ranker {
   transport::Writer<dtgrasp_msg_GraspSet> grasps_;
   std::map<std::string, Job> jobs_;
   std::set<std::string> finished_;
+  // Trees and plan reports of jobs whose request has not come yet: without them a job
+  // whose tree came first would never be ready. At most kMaxQueuedRequests of each (the
+  // request topic's own bound), the oldest by job id forgotten first.
+  std::map<std::string, messages::TreeMessage> early_trees_;
+  std::map<std::string, messages::PlanRounds> early_rounds_;
+
+  template <typename T>
+  static void KeepEarly(std::map<std::string, T>& early, const std::string& id, T value) {
+    early.insert_or_assign(id, std::move(value));
+    while (early.size() > transport::qos::kMaxQueuedRequests) early.erase(early.begin());
+  }
 };
 
 }  // namespace
