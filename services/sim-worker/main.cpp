@@ -1,11 +1,11 @@
-// dtgrasp-sim-worker [--id ID] [--slots N] [--domain N] [--max-jobs N]
+// dtgrasp-sim-worker [--id ID] [--slots N] [--threads N] [--domain N] [--max-jobs N]
 //
 // Simulates batches of candidate grasps. Keeps each job's request (mesh, hand, planner
 // config) from the request topic, which is transient-local, so a worker started late
 // joins a running job; reads the WorkAssignments of its own partition (worker-<id>),
 // evaluates each batch with planner::EvaluateCandidate on the original mesh (one model
-// per job, one SimData, one thread, so one worker per core is the unit of scale) and
-// publishes the SimResults. Announces
+// per job; a batch's candidates on --threads threads, each with its own SimData, the
+// results the same for any number) and publishes the SimResults. Announces
 // itself on WorkerStatus about every 250 ms (slots = batches it holds at once) and
 // disposes its status on a clean exit. A candidate whose simulation throws (a request
 // the hand cannot do) fails the job with a JobStatus naming it. A job that names an
@@ -31,6 +31,7 @@
 #include "messages/results.h"
 #include "messages/work.h"
 #include "planner/planner.h"
+#include "planner/worker_pool.h"
 #include "service.h"
 #include "status.h"
 #include "sim/sim.h"
@@ -48,6 +49,7 @@ constexpr auto kHeartbeat = std::chrono::milliseconds(250);
 struct Options {
   std::string id;
   int slots = 2;
+  int threads = 1;  // simulation threads per batch
   int domain = -1;
   // Requests kept at most: the request topic's own instance limit (qos::Jobs()), so a
   // burst of jobs is never dropped here; finished jobs are forgotten as their status or
@@ -77,7 +79,7 @@ class SimWorker {
     status_.host = HostName();
     status_.pid = static_cast<std::int32_t>(getpid());
     status_.slots = options.slots;
-    status_.threads = 1;
+    status_.threads = options.threads;
     status_.started_us = service::NowMicros();
   }
 
@@ -208,7 +210,8 @@ class SimWorker {
   struct Model {
     std::string job;
     std::unique_ptr<sim::SimModel> model;
-    std::unique_ptr<sim::SimData> data;
+    // The batch's threads, each with its SimData of `model` (after it: destroyed first).
+    std::unique_ptr<planner::internal::WorkerPool> pool;
     planner::PlannerConfig config;  // the job's, with its environment
     // Where the simulation's obstacles were taken from (in O): grown to hold each batch's
     // start poses (planner::ReachRegion); the results do not depend on it.
@@ -245,16 +248,18 @@ class SimWorker {
       if (model_.job != work.job_id) {
         model_ = Model{};  // free the previous job's model first
         model_.model = std::make_unique<sim::SimModel>(Hand(job.hand), job.mesh);
-        model_.data = std::make_unique<sim::SimData>(*model_.model);
+        model_.pool = std::make_unique<planner::internal::WorkerPool>(*model_.model, options_.threads);
         model_.config = job.config;
         model_.job = work.job_id;
         service::Log(kName, work.job_id, "model built: " + std::to_string(job.mesh.triangles.size()) + " triangles");
       }
       if (!job.environment_id.empty()) UseEnvironmentFor(work, job);
-      out.results.reserve(work.candidates.size());
-      for (const planner::Candidate& c : work.candidates) {
-        out.results.push_back({c, planner::EvaluateCandidate(*model_.model, *model_.data, c, model_.config)});
-      }
+      std::vector<sim::EvalResult> results(work.candidates.size());
+      model_.pool->Run(results.size(), [&](sim::SimData& data, std::size_t i) {
+        results[i] = planner::EvaluateCandidate(*model_.model, data, work.candidates[i], model_.config);
+      });
+      out.results.reserve(results.size());
+      for (std::size_t i = 0; i < results.size(); ++i) out.results.push_back({work.candidates[i], std::move(results[i])});
     } catch (const std::exception& e) {
       const std::string message = std::string("simulation failed in batch ") + std::to_string(work.batch_id) + ": " + e.what();
       service::Log(kName, work.job_id, message);
@@ -346,6 +351,9 @@ int main(int argc, char** argv) {
   app.add_option("--id", options.id, "Worker id (default: host-pid); its partition is worker-<id>");
   app.add_option("--slots", options.slots, "Batches held at once (one running, the rest queued)")
       ->check(CLI::Range(1, 64));
+  app.add_option("--threads", options.threads,
+                 "Simulation threads for a batch's candidates (results do not depend on it)")
+      ->check(CLI::Range(1, planner::kMaxThreads));
   app.add_option("--domain", options.domain, "DDS domain id (default: the configuration's)")->check(CLI::Range(0, 230));
   app.add_option("--max-jobs", options.max_jobs, "Job requests kept at most (oldest forgotten first)")
       ->check(CLI::Range(1, 1024));

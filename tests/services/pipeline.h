@@ -168,8 +168,13 @@ class System {
     Add("ranker", {"--results", (dir / "results").string()}, prefix_);
   }
   Process& AddWorker(const std::string& id) { return AddWorker(id, prefix_); }
-  Process& AddWorker(const std::string& id, const std::vector<std::string>& prefix) {
-    return Add("sim-worker", {"--id", id}, prefix, id);
+  /// The command prefix every service runs under (the network namespace, if any).
+  const std::vector<std::string>& prefix() const { return prefix_; }
+  Process& AddWorker(const std::string& id, const std::vector<std::string>& prefix,
+                     const std::vector<std::string>& options = {}) {
+    std::vector<std::string> args = {"--id", id};
+    args.insert(args.end(), options.begin(), options.end());
+    return Add("sim-worker", args, prefix, id);
   }
   Process& Service(const std::string& name) { return *processes_.at(name); }
   /// Every process's log, for a failure message.

@@ -50,7 +50,9 @@ TEST_F(PipelineProcessesTest, GraspSetEqualsPlanWithOneTwoAndThreeWorkers) {
   const std::vector<std::string> objects = {"mug", "l_bracket", "cylinder"};
   const std::vector<planner::Mode> modes = {planner::Mode::kGreedy, planner::Mode::kFull};
   for (int workers = 1; workers <= 3; ++workers) {
-    system_->AddWorker("w" + std::to_string(workers));
+    // w2 simulates its batches on two threads.
+    system_->AddWorker("w" + std::to_string(workers), system_->prefix(),
+                       workers == 2 ? std::vector<std::string>{"--threads", "2"} : std::vector<std::string>{});
     for (const std::string& object : objects) {
       for (planner::Mode mode : modes) {
         const std::string id = object + "-" + planner::ModeString(mode, 0) + "-" + std::to_string(workers);
