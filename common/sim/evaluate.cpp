@@ -257,6 +257,10 @@ class Simulation {
       r.force_closure = qr.force_closure;
       r.quality_status = qr.status;
       r.quality_fell_back = qr.diagnostics.fell_back_to_qhull;
+      // Touched, but the fingers closed on nothing: no finger contact that the closing
+      // pressed into (a gripper's tips resting on an object wider than its stroke, or a
+      // finger on a face it slid along). Without force closure that is a miss.
+      if (!r.force_closure && !AnyFingerPresses(r)) r.status = EvalStatus::kMissed;
     }
     timing_.quality = Seconds(t3, Clock::now());
     return r;
@@ -414,6 +418,37 @@ class Simulation {
         any = any || active[f];
       }
     }
+  }
+
+  // Whether some contact lies on a finger link whose closing motion there points into the
+  // object: the velocity of the contact point when the finger's DOF closes (each of the
+  // DOF's joints between the palm and the link at its ratio: a revolute joint turns the
+  // point about its axis, a prismatic one moves it along its axis) makes an angle of less
+  // than about 84 degrees (cosine 0.1) with the inward normal.
+  bool AnyFingerPresses(const EvalResult& r) const {
+    constexpr double kMinCosine = 0.1;
+    const Eigen::Isometry3d X_HO = X_OH_.inverse();
+    for (const Contact& c : r.contacts) {
+      const int f = c.link >= 0 ? hand_.finger_of_link()[static_cast<std::size_t>(c.link)] : -1;
+      if (f < 0) continue;
+      const hand::Dof& dof = hand_.fingers()[static_cast<std::size_t>(f)];
+      const Eigen::Vector3d p_H = X_HO * c.p_OC, inward_H = -(X_HO.linear() * c.nhat_OC);
+      Eigen::Vector3d v_H = Eigen::Vector3d::Zero();
+      for (int l = c.link; l > 0;) {
+        const int ji = hand_.links()[static_cast<std::size_t>(l)].parent_joint;
+        const hand::Joint& j = hand_.joints()[static_cast<std::size_t>(ji)];
+        for (const hand::DofJoint& dj : dof.joints) {
+          if (dj.joint != ji) continue;
+          const Eigen::Isometry3d X_HJ = X_HL_[static_cast<std::size_t>(j.parent_link)] * j.X_PJ;
+          const Eigen::Vector3d a_H = X_HJ.linear() * j.axis_J;
+          v_H += dj.ratio * (j.type == hand::JointType::kPrismatic ? a_H : a_H.cross(p_H - X_HJ.translation()));
+        }
+        l = j.parent_link;
+      }
+      const double speed = v_H.norm();
+      if (speed > 0.0 && v_H.dot(inward_H) > kMinCosine * speed) return true;
+    }
+    return false;
   }
 
   void Finish(EvalResult& r, EvalStatus status, const Eigen::Isometry3d& X_OH, double distance) {

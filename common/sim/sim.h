@@ -167,7 +167,11 @@ enum class EvalStatus {
   /// The hand overlaps the object (or a link is inside it) at the start pose, or meets an
   /// obstacle there (EvalResult::start_blocked).
   kStartInCollision,
-  kMissed,            ///< nothing of the hand touched within max_travel
+  /// Nothing of the hand touched within max_travel; or (quality computed, not force
+  /// closure) the fingers closed on nothing: no finger contact that the closing pressed
+  /// into, e.g. a gripper's jaws on top of an object wider than their stroke. The final
+  /// pose is then where the approach stopped, with what it touched in `contacts`.
+  kMissed,
   /// Closed on the object, but the hand at its final pose meets an obstacle of the
   /// environment (set by planner::EvaluateCandidate's independent check against the
   /// octree; Evaluate's own obstacles stop the hand before it meets one).
@@ -216,7 +220,8 @@ struct EvalSteps {
 struct EvalResult {
   EvalStatus status = EvalStatus::kMissed;
   /// The hand's pose at the end, in O: the start pose moved along the approach axis to
-  /// the first contact (kGrasped), by max_travel (kMissed), or not (kStartInCollision).
+  /// the first contact (kGrasped; kMissed when the fingers closed on nothing), by
+  /// max_travel (kMissed otherwise), or not (kStartInCollision).
   Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();
   double approach_distance = 0.0;  ///< m travelled from the start pose
   std::vector<double> joint_values;  ///< per hand joint, rad, at the end

@@ -662,7 +662,7 @@ INSTANTIATE_TEST_SUITE_P(Objects, GripperTest,
                                            JawCase{"cylinder", Eigen::Vector3d::UnitY(), 0.035}),
                          [](const auto& info) { return info.param.object; });
 
-TEST(GripperTest, AnObjectWiderThanTheStrokeIsNoGrasp) {
+TEST(GripperTest, AnObjectWiderThanTheStrokeIsMissed) {
   // The box is 90 mm across y, the jaws open 80 mm: the tips land on its top and close
   // on nothing between them.
   const SimModel model(Franka(), objects::MakeObject("box"));
@@ -670,6 +670,9 @@ TEST(GripperTest, AnObjectWiderThanTheStrokeIsNoGrasp) {
   EvalRequest req;
   req.X_OH = FromAbove(Eigen::Vector3d::UnitY(), 0.25);
   const EvalResult r = Evaluate(model, data, req);
+  EXPECT_EQ(r.status, EvalStatus::kMissed);
+  EXPECT_LT(r.approach_distance, 0.1);  // it stopped on the top, not after max_travel
+  EXPECT_FALSE(r.contacts.empty());
   EXPECT_FALSE(r.force_closure);
   EXPECT_EQ(r.epsilon, 0.0);
   for (const Contact& k : r.contacts) EXPECT_NEAR(k.p_OC.z(), 0.07, 1e-6) << "only the top is touched";
