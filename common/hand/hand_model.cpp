@@ -328,6 +328,13 @@ class HandLoader {
     }
 
     AddMimicJoints(m, owner);
+    // A mimic joint may have narrowed the spread range the preset was checked against.
+    if (s.spread_preset < m.spread_.lower - 1e-12 || s.spread_preset > m.spread_.upper + 1e-12) {
+      std::ostringstream msg;
+      msg << "spread: preset " << s.spread_preset << " rad is outside the spread range [" << m.spread_.lower << ", "
+          << m.spread_.upper << "] that its mimic joints leave";
+      Fail(msg.str());
+    }
 
     // Which finger moves each link: the nearest finger joint on its path to the root.
     m.finger_of_link_.assign(m.links_.size(), -1);

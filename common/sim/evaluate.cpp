@@ -260,7 +260,8 @@ class Simulation {
       // Touched, but the fingers closed on nothing: no finger contact that the closing
       // pressed into (a gripper's tips resting on an object wider than its stroke, or a
       // finger on a face it slid along). Without force closure that is a miss.
-      if (!r.force_closure && !AnyFingerPresses(r)) r.status = EvalStatus::kMissed;
+      if (!r.force_closure && r.quality_status != quality::QualityStatus::kPrecisionError && !AnyFingerPresses(r))
+        r.status = EvalStatus::kMissed;
     }
     timing_.quality = Seconds(t3, Clock::now());
     return r;

@@ -141,7 +141,7 @@ struct EvalRequest {
   std::optional<double> max_travel;
   /// m, approach step, (0, thinnest shape / 2). Unset: 0.45 x the thinnest shape.
   std::optional<double> approach_step;
-  /// rad of finger DOF per closing step, (0, 0.1]. Unset: config (0.01, GraspIt!'s).
+  /// DOF per closing step, rad (m for a prismatic DOF), (0, 0.1]. Unset: config (0.01, GraspIt!'s).
   std::optional<double> close_step;
   /// m, [0, 0.05]: contacts of one link closer than this are merged. Unset: config (3 mm).
   std::optional<double> merge_distance;
@@ -203,7 +203,7 @@ std::string_view ToString(FingerStop stop);
 
 struct FingerOutcome {
   FingerStop stop = FingerStop::kNotMoved;
-  double value = 0.0;           ///< DOF value at the end, rad
+  double value = 0.0;           ///< DOF value at the end, rad (m for a prismatic DOF)
   bool broke_away = false;      ///< a breakaway joint stopped and later joints went on
   bool touched_object = false;  ///< some link of the finger is in contact with the object
   bool touched_obstacle = false;  ///< a link of the finger stopped at an obstacle
@@ -224,7 +224,7 @@ struct EvalResult {
   /// max_travel (kMissed otherwise), or not (kStartInCollision).
   Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();
   double approach_distance = 0.0;  ///< m travelled from the start pose
-  std::vector<double> joint_values;  ///< per hand joint, rad, at the end
+  std::vector<double> joint_values;  ///< per hand joint, rad (m for prismatic joints), at the end
   std::vector<FingerOutcome> fingers;  ///< per closing DOF
   std::vector<Contact> contacts;       ///< grouped by link in link order
   /// With obstacles: the start pose meets one (status kStartInCollision).

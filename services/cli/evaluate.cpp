@@ -65,7 +65,10 @@ std::string Vec(const Eigen::Vector3d& v) {
 
 void PrintText(const sim::SimModel& model, const sim::EvalResult& r, std::ostream& out) {
   out << "status        " << sim::ToString(r.status) << (r.start_blocked ? " (an obstacle)" : "") << "\n";
-  if (r.status != sim::EvalStatus::kGrasped) return;
+  // A miss whose fingers closed on nothing still shows where it stopped and what it touched.
+  const bool closed_on_nothing = r.status == sim::EvalStatus::kMissed && !r.contacts.empty();
+  if (r.status != sim::EvalStatus::kGrasped && !closed_on_nothing) return;
+  if (closed_on_nothing) out << "              the fingers closed on nothing (no contact they pressed into)\n";
   if (r.approach_stopped) out << "approach      stopped at an obstacle before touching the object\n";
   const Eigen::Quaterniond q(r.X_OH.rotation());
   out << "final pose    p " << Vec(r.X_OH.translation()) << " m  q (" << std::setprecision(5) << q.w() << ", "

@@ -82,9 +82,10 @@ void RegisterPlan(CLI::App& app) {
       Warn("--threads " + std::to_string(config.threads) + " is more than the " + std::to_string(cores) +
            " hardware threads: the simulations will not run faster, only share the cores");
     }
-    if (config.threads > 1 && !sim::MeshQueriesRunInParallel()) {
+    const unsigned used = config.threads > 0 ? static_cast<unsigned>(config.threads) : std::thread::hardware_concurrency();
+    if (used > 1 && !sim::MeshQueriesRunInParallel()) {
       Warn("this build links an ODE without thread-local collision caches (DTGRASP_SYSTEM_ODE): the mesh "
-           "queries of the " + std::to_string(config.threads) + " threads are serialised");
+           "queries of the " + std::to_string(used) + " threads are serialised");
     }
     PrepareOutputDir(opts->output);
     const auto hand = LoadHand(opts->hand);

@@ -374,7 +374,7 @@ class Ranker {
   std::set<std::string> finished_;
   // Trees and plan reports of jobs whose request has not come yet: without them a job
   // whose tree came first would never be ready. At most kMaxQueuedRequests of each (the
-  // request topic's own bound), the oldest by job id forgotten first.
+  // request topic's own bound); beyond it the first by job id is forgotten.
   std::map<std::string, messages::TreeMessage> early_trees_;
   std::map<std::string, messages::PlanRounds> early_rounds_;
 

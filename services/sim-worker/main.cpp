@@ -219,13 +219,19 @@ class SimWorker {
     // The job's environment, kept while the job runs here (the topic's instance may go
     // when its writers do).
     std::optional<messages::Environment> environment;
+
+    // Empties it: the pool first (its threads' SimData refer to the model), then the rest.
+    void Clear() {
+      pool.reset();
+      *this = Model{};
+    }
   };
 
   void Forget(const std::string& id, const std::string& why) {
     if (jobs_.erase(id) == 0) return;
     std::erase(order_, id);
     std::erase_if(queue_, [&](const Queued& q) { return q.work.job_id == id; });
-    if (model_.job == id) model_ = Model{};
+    if (model_.job == id) model_.Clear();
     service::Log(kName, id, "forgotten: " + why);
   }
 
@@ -246,7 +252,7 @@ class SimWorker {
     out.round = work.round;
     try {
       if (model_.job != work.job_id) {
-        model_ = Model{};  // free the previous job's model first
+        model_.Clear();  // free the previous job's model first
         model_.model = std::make_unique<sim::SimModel>(Hand(job.hand), job.mesh);
         model_.pool = std::make_unique<planner::internal::WorkerPool>(*model_.model, options_.threads);
         model_.config = job.config;

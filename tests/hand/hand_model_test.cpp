@@ -397,6 +397,12 @@ TEST_F(BadGripperTest, AMimicJointWithoutADofFollowsItsMastersSpreadDof) {
       "  <joint name=\"extra_joint\" type=\"revolute\"><parent link=\"hand\"/><child link=\"extra\"/>"
       "<origin xyz=\"0.2 0 0\"/><axis xyz=\"0 0 1\"/><limit lower=\"0\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n"
       "</robot>");
+  // A preset inside finger_joint1's range / 0.5 = [0, 0.08] but outside what the mimic
+  // joint leaves, [0, 0.04], is refused at load (not at the first evaluation).
+  const std::string preset = Edit(yaml, "    - \\{joint: finger_joint1, ratio: 0.5\\}\n",
+                                  "    - {joint: finger_joint1, ratio: 0.5}\n  preset: 0.06\n");
+  DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(Write(preset, urdf)), HandError,
+                                "spread: preset 0.06 rad is outside the spread range [0, 0.04] that its mimic joints leave");
   const HandModel h = HandModel::Load(Write(yaml, urdf));
   ASSERT_EQ(h.spread().joints.size(), 2u);
   EXPECT_EQ(h.spread().joints[1].joint, h.FindJoint("finger_joint2"));

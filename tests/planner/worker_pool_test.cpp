@@ -43,7 +43,7 @@ TEST(WorkerPoolTest, RunsEveryJobOnceWithTheThreadsOwnData) {
 }
 
 // 300 threads for 17 simulations used to build 300 SimData (each the mesh's collision
-// tree, serialised on ODE's lock) before the first simulation.
+// tree) before the first simulation.
 TEST(WorkerPoolTest, BuildsPerThreadDataOnlyForThreadsThatSimulate) {
   WorkerPool pool(BoxModel(), 8);
   EXPECT_EQ(pool.data_built(), 0u);
