@@ -238,6 +238,73 @@ TEST(PlannerTest, GreedyDescendsLevelByLevelToTheFirstLevelThatReachesTheThresho
   }
 }
 
+// The descent on objects as they come (issue 8's natural objects), with the Franka Hand:
+// L brackets 90–100 mm wide, wider than the jaws' 80 mm stroke, with 14 mm arms. Across
+// the width nothing can be held; an arm can, by its 14 mm edge, from the side. The root's
+// superquadric is one block around the whole L, and its approach points lie on the
+// block's faces 25.4 mm apart: those that face an arm's edge sit off the arm's
+// mid-plane, so a jaw lands on the edge or the grasp is lopsided (root's best ε 0.051–
+// 0.081 on these nine). Level 2's superquadrics are the two arms, and their points face
+// the edges themselves (best ε 0.23–0.38). Measured over 81 brackets (arms 130–150 ×
+// 85–95 mm, 13–15 mm thick, 90–100 mm wide): the root's best ε is below 0.1 on 65, at
+// 0.024–0.189, so which variant descends depends on millimetres; level 2 reaches 0.1 on
+// all 81 (0.142–0.413). So the test asks it of the family, not of one bracket: greedy
+// plans level by level at the paper's threshold, stops at the first level reaching it,
+// never needs more than level 2, and descends past the root on most of the nine.
+TEST(PlannerTest, GreedyDescendsOnWideLBracketsWhereTheRootsCandidatesFail) {
+  static const auto franka =
+      std::make_shared<const hand::HandModel>(hand::HandModel::Load(hand::HandConfigPath("franka")));
+  const PlannerConfig c = TestConfig(Mode::kGreedy);
+  ASSERT_EQ(c.threshold, 0.1);  // the paper's
+  int descended = 0, variants = 0;
+  for (const double arm_x : {0.13, 0.14, 0.15}) {
+    for (const double width : {0.09, 0.095, 0.10}) {
+      SCOPED_TRACE("arm_x " + std::to_string(arm_x) + ", width " + std::to_string(width));
+      ++variants;
+      const geometry::TriangleMesh mesh = objects::MakeLBracket(arm_x, 0.09, 0.014, width);
+      const superquadric::DecompositionTree tree = superquadric::DecomposeMesh(mesh, c.decomposition);
+      const sim::SimModel model(franka, mesh);
+      const PlanResult r = Plan(model, tree, c);
+      ExpectStatsConsistent(r, c.threshold);
+      const std::vector<LevelStats>& levels = r.stats.levels;
+      ASSERT_FALSE(levels.empty());
+      // Level by level from the root; every level before the last below the threshold,
+      // the last one reaching it.
+      for (std::size_t k = 0; k < levels.size(); ++k) {
+        EXPECT_EQ(levels[k].level, static_cast<int>(k) + 1);
+        EXPECT_EQ(levels[k].nodes, tree.NodesOfLevel(levels[k].level));
+        if (k + 1 < levels.size()) {
+          EXPECT_LT(levels[k].best_epsilon, c.threshold) << "level " << levels[k].level;
+          EXPECT_EQ(levels[k].stable, 0u) << "level " << levels[k].level;
+        }
+      }
+      EXPECT_GE(levels.back().best_epsilon, c.threshold);
+      EXPECT_TRUE(r.stats.greedy_stopped);
+      EXPECT_LE(levels.size(), 2u) << "level 2's arms reach ε 0.1 on every bracket measured";
+      for (const Evaluation& e : r.evaluations) {
+        EXPECT_LE(e.candidate.level, static_cast<int>(levels.size())) << e.candidate.id.ToString();
+      }
+      ASSERT_FALSE(r.grasps.empty());
+      EXPECT_GE(r.grasps.front().epsilon, c.threshold);
+      if (levels.size() > 1) {
+        ++descended;
+        // Found by the descent: every stable grasp comes from a node new at the last level.
+        for (const Grasp& g : r.grasps) {
+          if (g.stable) {
+            EXPECT_EQ(g.level, static_cast<int>(levels.size())) << g.id.ToString();
+          }
+        }
+      }
+      std::printf("[ L bracket %.2f x 0.09 x 0.014, %.3f wide ] franka greedy: levels %zu, root best eps %.3f, "
+                  "best eps %.3f (level %d)\n",
+                  arm_x, width, levels.size(), levels.front().best_epsilon, r.stats.best_epsilon,
+                  r.grasps.front().level);
+    }
+  }
+  // Measured: 9 of 9 (the 81: 65). "Most" leaves room for a millimetre's luck at the root.
+  EXPECT_GT(2 * descended, variants) << "greedy went past the root on " << descended << " of " << variants;
+}
+
 TEST(PlannerTest, GreedyStopsWhereRunningThatLevelAloneFirstReachesTheThreshold) {
   // level=K plans the K-part decomposition (PartsAtLevel(K)): the nodes new at K and the
   // older ones not yet split. Those older ones were planned in greedy's earlier rounds, so
