@@ -1,10 +1,13 @@
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 
 #include "math/ranges.h"
+#include "sim/closest.h"
 #include "sim/scene.h"
 #include "sim/sim.h"
 #include "math/clock.h"
@@ -121,27 +124,9 @@ Settings Resolve(const hand::HandModel& hand, const EvalRequest& r) {
   return s;
 }
 
-// Closest point to p on triangle abc (Ericson, Real-Time Collision Detection, 5.1.5).
-Eigen::Vector3d ClosestOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                  const Eigen::Vector3d& c) {
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Eigen::Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
-  const Eigen::Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
-  const double denom = 1.0 / (va + vb + vc);
-  return a + ab * (vb * denom) + ac * (vc * denom);
-}
+// The cosine of the largest angle, 60 deg, between a contact's normal and the surface's
+// where the surface is smooth (FindContacts).
+constexpr double kLeanCos = 0.5;
 
 class Simulation {
  public:
@@ -464,62 +449,100 @@ class Simulation {
     r.steps.collision_queries = scene_.queries;
   }
 
-  // For every link: where its inflated shapes meet the mesh, projected onto the touched
-  // triangle (the point on the surface, the triangle's outward normal); merged within
-  // the merge distance (GraspIt!: 3 mm), each cluster represented by its member nearest
-  // the cluster's mean; then points interior to a planar patch are dropped (below).
+  // For every link, GraspIt!'s contacts (docs/method.md §6): each shape–triangle pair
+  // that the link's inflated shapes report (the shape within the contact threshold of the
+  // triangle) gives the closest points of the two (Scene::ClosestPair); the contact is
+  // the triangle's point, its normal the direction from it to the shape's point (the
+  // triangle's own where they meet or where that direction points into the object). Of
+  // two contacts closer than the merge distance (GraspIt!: 3 mm) on both bodies only the
+  // closer pair is kept; then points interior to a planar patch are dropped (below).
   void FindContacts(EvalResult& r) {
     const geometry::TriangleMesh& mesh = model_.mesh();
     const auto& normals = model_.triangle_normals();
-    std::vector<internal::RawContact> raw;
-    std::vector<Contact> points;
-    struct Cluster {
-      Eigen::Vector3d seed, sum;
-      std::vector<std::size_t> members;
+    std::vector<internal::RawContact> raw, unique;
+    struct Pair {
+      Contact contact;
+      Eigen::Vector3d p_OQ;  // the shape's closest point
+      double gap = 0.0;
     };
-    std::vector<Cluster> clusters;
+    std::vector<Pair> pairs;
+    std::vector<std::size_t> order;
     std::vector<Contact> link_contacts;
+    std::vector<Eigen::Vector3d> kept_q;
+    const double merge2 = s_.merge * s_.merge;
     for (std::size_t l = 0; l < nl_; ++l) {
       if (!scene_.HasShapes(l)) continue;
       raw.clear();
       scene_.InflatedContacts(l, raw);
-      points.clear();
-      clusters.clear();
-      for (const internal::RawContact& c : raw) {
-        const Eigen::Vector3d& n = normals[c.triangle];
-        if (n.isZero()) continue;  // a zero-area triangle: its neighbours give the contact
-        const geometry::Triangle& t = mesh.triangles[c.triangle];
-        Contact p;
-        p.p_OC = ClosestOnTriangle(c.p_O, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
-        p.nhat_OC = n;
-        p.triangle = c.triangle;
-        Cluster* home = nullptr;
-        for (Cluster& k : clusters)
-          if ((k.seed - p.p_OC).norm() < s_.merge || k.seed == p.p_OC) {
-            home = &k;
-            break;
-          }
-        if (!home) {
-          clusters.push_back({p.p_OC, Eigen::Vector3d::Zero(), {}});
-          home = &clusters.back();
-        }
-        home->sum += p.p_OC;
-        home->members.push_back(points.size());
-        points.push_back(p);
+      pairs.clear();
+      // One pair per shape and triangle: ODE reports several points on one triangle.
+      std::sort(raw.begin(), raw.end(), [](const internal::RawContact& x, const internal::RawContact& y) {
+        return x.shape != y.shape ? x.shape < y.shape : x.triangle < y.triangle;
+      });
+      unique.clear();
+      for (std::size_t i = 0; i < raw.size(); ++i) {
+        const internal::RawContact& c = raw[i];
+        if (i > 0 && raw[i - 1].shape == c.shape && raw[i - 1].triangle == c.triangle) continue;
+        if (normals[c.triangle].isZero()) continue;  // a zero-area triangle: its neighbours give the contact
+        unique.push_back(c);
       }
+      const auto corners = [&](std::uint32_t triangle) {
+        const geometry::Triangle& t = mesh.triangles[triangle];
+        return std::array<const Eigen::Vector3d*, 3>{&mesh.vertices[t[0]], &mesh.vertices[t[1]], &mesh.vertices[t[2]]};
+      };
+      for (const internal::RawContact& c : unique) {
+        const Eigen::Vector3d& n = normals[c.triangle];
+        const auto [a, b, v] = corners(c.triangle);
+        Eigen::Vector3d p, q;
+        scene_.ClosestPair(c, *a, *b, *v, p, q);
+        const Eigen::Vector3d between = q - p;
+        const double gap = between.norm();
+        // A pair leaning far from its triangle's normal is a contact only at an edge of the
+        // surface (the object's sharp edge): there no triangle the link touches comes much
+        // nearer the shape's point. Where the surface goes on smoothly past the triangle's
+        // edge (a tessellated cylinder), a neighbour does: the bodies are not closest
+        // there, and the neighbour's own pair is the contact.
+        if (between.dot(n) < kLeanCos * gap) {
+          double nearest = gap;
+          for (const internal::RawContact& o : unique) {
+            const auto [oa, ob, ov] = corners(o.triangle);
+            nearest = std::min(nearest, (internal::ClosestOnTriangle(q, *oa, *ob, *ov) - q).norm());
+          }
+          if (nearest < kLeanCos * gap) continue;
+        }
+        Pair pair;
+        pair.contact.p_OC = p;
+        pair.contact.triangle = c.triangle;
+        pair.gap = gap;
+        // Closer than a nanometre the direction is noise.
+        pair.contact.nhat_OC = gap > 1e-9 && between.dot(n) > 0.0 ? Eigen::Vector3d(between / gap) : n;
+        pair.p_OQ = q;
+        pairs.push_back(std::move(pair));
+      }
+      // Closer pairs first (ties by shape and triangle, so the result is deterministic).
+      order.resize(pairs.size());
+      std::iota(order.begin(), order.end(), std::size_t{0});
+      std::stable_sort(order.begin(), order.end(),
+                       [&](std::size_t x, std::size_t y) { return pairs[x].gap < pairs[y].gap; });
       link_contacts.clear();
-      for (const Cluster& k : clusters) {
-        const Eigen::Vector3d mean = k.sum / static_cast<double>(k.members.size());
-        std::size_t best = k.members.front();
-        for (std::size_t i : k.members)
-          if ((points[i].p_OC - mean).squaredNorm() < (points[best].p_OC - mean).squaredNorm()) best = i;
-        Contact c = points[best];
+      kept_q.clear();
+      for (std::size_t i : order) {
+        const Pair& pr = pairs[i];
+        bool near = false;
+        for (std::size_t k = 0; k < link_contacts.size() && !near; ++k) {
+          near = (link_contacts[k].p_OC - pr.contact.p_OC).squaredNorm() < merge2 &&
+                 (kept_q[k] - pr.p_OQ).squaredNorm() < merge2;
+          if (near) ++link_contacts[k].merged;
+        }
+        if (near) continue;
+        Contact c = pr.contact;
         c.link = static_cast<int>(l);
         c.link_name = hand_.links()[l].name;
-        c.merged = static_cast<int>(k.members.size());
+        c.merged = 1;
         link_contacts.push_back(std::move(c));
+        kept_q.push_back(pr.p_OQ);
       }
-      DropInteriorOfPlanarPatches(link_contacts);
+      DropInteriorOfPlanarPatches(link_contacts, s_.threshold);
       for (Contact& c : link_contacts) r.contacts.push_back(std::move(c));
       const int f = hand_.finger_of_link()[l];
       if (f >= 0 && !link_contacts.empty()) r.fingers[static_cast<std::size_t>(f)].touched_object = true;
@@ -527,13 +550,15 @@ class Simulation {
     r.steps.collision_queries = scene_.queries;
   }
 
-  // Contacts with the same normal in the same plane (one flat facet, or coplanar ones)
-  // act through the same friction cone, and a contact wrench is affine in the point: a
-  // point inside the convex hull of the others adds nothing to the grasp wrench space
-  // (ε and volume are unchanged). Keep the patch's 2-D hull vertices only.
-  static void DropInteriorOfPlanarPatches(std::vector<Contact>& contacts) {
-    // Normals equal to 1e-9; points within 0.1 µm of the plane / of a hull edge count as
-    // on it (ODE reports positions to float precision).
+  // Contacts with the same normal in the same plane act through the same friction cone,
+  // and a contact wrench is affine in the point: a point inside the convex hull of the
+  // others adds nothing to the grasp wrench space (ε and volume are unchanged). Keep the
+  // patch's 2-D hull vertices only (GraspIt! reduces contacts sharing a normal so). The
+  // plane is as thick as the contact threshold: the contacts of one flat link face share
+  // its normal and lie within the threshold of it, however the face is tilted against
+  // the object's (the points inside the hull then move ε by at most that lever).
+  static void DropInteriorOfPlanarPatches(std::vector<Contact>& contacts, double plane_tolerance) {
+    // Normals equal to 1e-9; points within 0.1 µm of a hull edge count as on it.
     constexpr double kNormalTol = 1e-9, kTol = 1e-7;
     const std::size_t n = contacts.size();
     if (n < 3) return;
@@ -543,7 +568,7 @@ class Simulation {
       for (std::size_t g = 0; g < leaders.size(); ++g) {
         const Contact& a = contacts[leaders[g]];
         if ((a.nhat_OC - contacts[i].nhat_OC).cwiseAbs().maxCoeff() < kNormalTol &&
-            std::abs(a.nhat_OC.dot(contacts[i].p_OC - a.p_OC)) < kTol) {
+            std::abs(a.nhat_OC.dot(contacts[i].p_OC - a.p_OC)) <= plane_tolerance) {
           group[i] = static_cast<int>(g);
           break;
         }

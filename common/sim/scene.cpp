@@ -7,6 +7,7 @@
 
 #include <ode/ode.h>
 
+#include "sim/closest.h"
 #include "sim/overlap.h"
 
 namespace dtgrasp::sim {
@@ -233,7 +234,7 @@ void Scene::InflatedContacts(std::size_t link, std::vector<RawContact>& out) {
     for (int k = 0; k < n; ++k) {
       const dContactGeom& c = ode_->buffer[static_cast<std::size_t>(k)];
       if (c.side1 < 0 || static_cast<std::uint32_t>(c.side1) >= ode_->triangles) continue;
-      out.push_back({Eigen::Vector3d(c.pos[0], c.pos[1], c.pos[2]), static_cast<std::uint32_t>(c.side1)});
+      out.push_back({Eigen::Vector3d(c.pos[0], c.pos[1], c.pos[2]), static_cast<std::uint32_t>(c.side1), i});
     }
   }
 }
@@ -272,6 +273,49 @@ bool Scene::Inside(const Eigen::Vector3d& p_O) {
   for (std::size_t k = 0; k < t.size(); ++k)
     if (k == 0 || t[k] - t[k - 1] > 1e-9) ++distinct;
   return distinct % 2 == 1;
+}
+
+void Scene::ClosestPair(const RawContact& contact, const Eigen::Vector3d& a_O, const Eigen::Vector3d& b_O,
+                        const Eigen::Vector3d& c_O, Eigen::Vector3d& p_O, Eigen::Vector3d& q_O) const {
+  const Ode::ShapeGeoms& g = ode_->shapes[static_cast<std::size_t>(contact.shape)];
+  const Eigen::Isometry3d& X_OG = g.obb.X_OB;
+  const Eigen::Isometry3d X_GO = X_OG.inverse();
+  const Eigen::Vector3d a = X_GO * a_O, b = X_GO * b_O, c = X_GO * c_O;
+  Eigen::Vector3d p = a, q = a;
+  switch (g.shape.type) {
+    case hand::ShapeType::kBox:
+      ClosestTriangleBox(a, b, c, g.obb.half, p, q);
+      break;
+    case hand::ShapeType::kSphere: {
+      p = ClosestOnTriangle(Eigen::Vector3d::Zero(), a, b, c);
+      const double d = p.norm();
+      q = d > g.shape.radius ? Eigen::Vector3d(p * (g.shape.radius / d)) : p;
+      break;
+    }
+    case hand::ShapeType::kCylinder: {
+      // Alternating projections from ODE's point converge to the closest points of two
+      // convex sets; nearly parallel ones creep, but are within the threshold all along.
+      const double half = 0.5 * g.shape.length, r = g.shape.radius;
+      const auto on_cylinder = [&](Eigen::Vector3d x) {
+        x.z() = std::clamp(x.z(), -half, half);
+        const double rho = x.head<2>().norm();
+        if (rho > r) x.head<2>() *= r / rho;
+        return x;
+      };
+      p = ClosestOnTriangle(X_GO * contact.p_O, a, b, c);
+      q = on_cylinder(p);
+      for (int it = 0; it < 64; ++it) {
+        const Eigen::Vector3d p2 = ClosestOnTriangle(q, a, b, c), q2 = on_cylinder(p2);
+        const bool settled = (p2 - p).squaredNorm() <= 1e-20 && (q2 - q).squaredNorm() <= 1e-20;
+        p = p2;
+        q = q2;
+        if (settled) break;
+      }
+      break;
+    }
+  }
+  p_O = X_OG * p;
+  q_O = X_OG * q;
 }
 
 void Scene::ShapeBoxes(std::size_t link, std::vector<OrientedBox>& out) const {

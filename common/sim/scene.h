@@ -21,6 +21,7 @@ void EnsureOdeForThisThread();
 struct RawContact {
   Eigen::Vector3d p_O;
   std::uint32_t triangle;
+  int shape = -1;  ///< the shape that met it (Scene::ClosestOnShape)
 };
 
 class Scene {
@@ -47,6 +48,12 @@ class Scene {
   /// Appends the bounding box (hand::Shape::BoundingHalfExtents) of each shape of link
   /// `link` as last placed, in O.
   void ShapeBoxes(std::size_t link, std::vector<OrientedBox>& out) const;
+  /// The closest points of triangle abc (in O) and the shape that reported `contact` (the
+  /// shape itself, not inflated, as last placed): p_O on the triangle, q_O on the shape.
+  /// Exact for boxes and spheres; for a cylinder, alternating projections from
+  /// contact.p_O. For a triangle that cuts the shape, some common point or a near one.
+  void ClosestPair(const RawContact& contact, const Eigen::Vector3d& a_O, const Eigen::Vector3d& b_O,
+                   const Eigen::Vector3d& c_O, Eigen::Vector3d& p_O, Eigen::Vector3d& q_O) const;
   /// p_O of each shape's centre of link `link` as last placed.
   void ShapeCentres(std::size_t link, std::vector<Eigen::Vector3d>& out) const;
 

@@ -187,8 +187,8 @@ struct Contact {
   Eigen::Vector3d nhat_OC = Eigen::Vector3d::UnitZ(); ///< the object's outward unit normal there, in O
   int link = -1;                                      ///< index into hand().links()
   std::string link_name;
-  std::uint32_t triangle = 0;  ///< a triangle the point lies on (the first of its cluster)
-  int merged = 1;              ///< raw contact points merged into this one
+  std::uint32_t triangle = 0;  ///< the triangle the point lies on
+  int merged = 1;              ///< shape–triangle pairs within the merge distance that this one stands for, >= 1
 };
 
 /// Why a finger stopped.

@@ -147,10 +147,11 @@ TEST(CliTest, PlanCullsOnATableAndRefusesABadOctree) {
 // and `evaluate` with the same obstacle options reproduces every grasp bit for bit.
 TEST(CliTest, PlanOnATableRecordsItAndEvaluateWithTheTableReproducesEachGrasp) {
   TempDir dir;
-  // The L bracket lies on the table on one of its arms: its best grasps close a finger on
-  // the table (the mug's, taken from above, keep clear of it).
-  const fs::path object = dir / "l_bracket.stl", out = dir / "out";
-  ASSERT_EQ(RunCommand(kCli + " make-object l_bracket -o " + Quote(object.string())).exit_code, 0);
+  // A 5 x 8 x 7 cm block on the table: only grasps from above start clear of it (the open
+  // hand spans about 33 cm), and the fingers, wrapping the block's sides, reach down to the
+  // table. (The procedural objects' best grasps mostly keep clear of it.)
+  const fs::path object = dir / "block.stl", out = dir / "out";
+  geometry::SaveMesh(objects::MakeBox(0.05, 0.08, 0.07), object);
   const auto r = RunCommand(kCli + " plan " + Quote(object.string()) + " --no-cache --mode full --top 5 --table -o " +
                             Quote(out.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -120,11 +120,12 @@ TEST(GraspitReferenceTest, EpsilonOfGraspItsContactsIsGraspItsEpsilon) {
   EXPECT_EQ(compared, 640);
 }
 
-// dtgrasp's Barrett from GraspIt!'s 320 start poses. The palm's final position, the
-// joints and the median |Δε| meet the hands issue's targets (2 mm, 3 deg, 0.03; the palm
-// box whose face stood at 12.8 mm gave 12.8 mm, 2.15 deg, 0.074); force closure and ε's
-// rank correlation are held at what the model reaches now (90.6%, 0.866; targets 92%,
-// 0.9), so a change of the hand or the simulation that moves away from GraspIt! fails.
+// dtgrasp's Barrett from GraspIt!'s 320 start poses meets the hands issue's targets: the
+// palm's final position 2 mm, the joints 3 deg, median |Δε| 0.03, force closure agreeing
+// on 92% of the poses and ε's rank correlation 0.9. Measured: 0.05 mm, 0.17 deg, 0.016,
+// 93.1%, 0.908. The palm box whose face stood at 12.8 mm gave 12.8 mm, 2.15 deg, 0.074;
+// contacts with the triangle's normal, nearest their cluster's mean, gave 90.6% and
+// 0.866 (GraspIt!'s closest-point contacts made the difference).
 TEST(GraspitReferenceTest, DtgraspFollowsGraspItFromItsStartPoses) {
   auto hand = std::make_shared<const hand::HandModel>(hand::HandModel::Load(hand::HandConfigPath("barrett")));
   std::vector<PoseComparison> all;
@@ -136,8 +137,8 @@ TEST(GraspitReferenceTest, DtgraspFollowsGraspItFromItsStartPoses) {
   EXPECT_EQ(s.both_grasped, 320);
   EXPECT_LE(s.median_palm_distance, 0.002);
   EXPECT_LE(s.median_abs_djoint, 3.0 * std::numbers::pi / 180.0);
-  EXPECT_GE(s.force_closure_agreement, 0.89);
-  EXPECT_GE(s.spearman_all, 0.85);
+  EXPECT_GE(s.force_closure_agreement, 0.92);
+  EXPECT_GE(s.spearman_all, 0.9);
   EXPECT_LE(s.median_abs_depsilon, 0.03);
 }
 

@@ -6,3 +6,4 @@ dtgrasp_add_test(NAME sim_obstacles_test SOURCES obstacles_test.cpp LIBS dtgrasp
 if(DTGRASP_SYSTEM_ODE)
   target_compile_definitions(sim_test PRIVATE DTGRASP_SYSTEM_ODE=1)
 endif()
+dtgrasp_add_test(NAME sim_closest_test SOURCES closest_test.cpp LIBS dtgrasp::sim)

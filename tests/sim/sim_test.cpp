@@ -221,16 +221,26 @@ TEST(SimTest, CylinderFromTheSideClosesAllFingers) { ExpectGrasp(CylinderCase())
 TEST(SimTest, SphereClosesAllFingers) { ExpectGrasp(SphereCase()); }
 TEST(SimTest, BoxAlongAFaceNormalClosesAllFingers) { ExpectGrasp(BoxCase()); }
 
+// How far a contact's normal may lean from the radial on the test sphere (r 4 cm). A contact
+// is where a link's shape comes within the contact threshold t of a triangle, its normal
+// the direction between their closest points (GraspIt!'s): a flat link face tangent to the
+// sphere has such points up to acos(1 - t / r) around it from where it touches (5.7 deg
+// at 0.2 mm), each with the face's normal; the facets add their own half degree or so.
+double SphereContactLean(const SimModel& model) {
+  return std::acos(1.0 - model.hand().settings().contact_threshold / 0.04) + 1.0 * kDeg;
+}
+
 TEST(SimTest, ContactsOnTheSphereLieOnItWithRadialNormals) {
   const Case c = SphereCase();
   SimModel model(Barrett(), c.make());
   SimData data(model);
   const EvalResult r = Simulate(c, model, data).result;
   ASSERT_FALSE(r.contacts.empty());
+  const double lean = SphereContactLean(model);
   for (const Contact& k : r.contacts) {
     EXPECT_LE(k.p_OC.norm(), 0.04 + 1e-9);
     EXPECT_GT(k.p_OC.norm(), 0.04 - 5e-5);
-    EXPECT_GT(k.nhat_OC.dot(k.p_OC.normalized()), std::cos(2 * kDeg));
+    EXPECT_GT(k.nhat_OC.dot(k.p_OC.normalized()), std::cos(lean));
   }
 }
 
@@ -246,7 +256,7 @@ TEST(SimTest, ASphereWithFacesWoundInwardGivesOutwardNormalsAndTheSameGrasp) {
   const EvalResult r = Simulate(c, mixed_model, mixed_data).result;
   ASSERT_EQ(r.status, EvalStatus::kGrasped);
   ASSERT_FALSE(r.contacts.empty());
-  for (const Contact& k : r.contacts) EXPECT_GT(k.nhat_OC.dot(k.p_OC.normalized()), std::cos(2 * kDeg));
+  for (const Contact& k : r.contacts) EXPECT_GT(k.nhat_OC.dot(k.p_OC.normalized()), std::cos(SphereContactLean(mixed_model)));
   EXPECT_TRUE(r.force_closure);
   EXPECT_NEAR(r.epsilon, clean.epsilon, 1e-9);
 }
@@ -401,7 +411,12 @@ TEST(SimTest, AClosedRodWoundInsideOutAlongTheDiagonalGivesOutwardNormals) {
   req.X_OH = Eigen::Isometry3d(R) * HandPose(-kX, kZ, Eigen::Vector3d(0.005 + kPalmFace + 0.02, 0, 0));
   req.spread = 0.0;
   const EvalResult r = Evaluate(model, data, req);
-  ASSERT_EQ(r.status, EvalStatus::kGrasped);
+  // The palm lands on the rod's edge; the fingers, whose proximal links stand 14 mm proud
+  // of the palm, close over the 1 cm rod onto each other. A palm alone cannot hold it:
+  // not force closure, the fingers closed on nothing (missed), but the palm's contacts
+  // are reported, and those are what this test is about.
+  ASSERT_EQ(r.status, EvalStatus::kMissed);
+  EXPECT_FALSE(r.force_closure);
   ASSERT_FALSE(r.contacts.empty());
   const Eigen::Vector3d u = R * kZ;
   for (const Contact& k : r.contacts) {  // away from the rod's axis
