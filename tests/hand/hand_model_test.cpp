@@ -6,6 +6,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -201,28 +202,39 @@ TEST(HandModelTest, BadSpreadAndJointCountThrow) {
                                 "3 joint values for 11 joints");
 }
 
-// A copy of the Barrett description in a temp dir, the YAML edited by a regex.
-class BadConfigTest : public ::testing::Test {
+// A copy of hands/<name> (its YAML saved as `yaml_name`, its URDF under its own name, as
+// the YAML names it) in a temp dir, to be edited by regexes.
+class HandCopyTest : public ::testing::Test {
  protected:
+  HandCopyTest(std::string name, std::string yaml_name) : name_(std::move(name)), yaml_name_(std::move(yaml_name)) {}
   void SetUp() override {
-    const auto src = HandsDir() / "barrett";
-    yaml_ = ReadText(src / "barrett.yaml");
-    urdf_ = ReadText(src / "barrett.urdf");
+    const auto src = HandsDir() / name_;
+    yaml_ = ReadText(src / (name_ + ".yaml"));
+    urdf_ = ReadText(src / (name_ + ".urdf"));
     ASSERT_FALSE(yaml_.empty());
     ASSERT_FALSE(urdf_.empty());
   }
   std::filesystem::path Write(const std::string& yaml, const std::string& urdf) {
-    WriteText(dir_ / "hand.yaml", yaml);
-    WriteText(dir_ / "barrett.urdf", urdf);
-    return dir_ / "hand.yaml";
+    WriteText(dir_ / yaml_name_, yaml);
+    WriteText(dir_ / (name_ + ".urdf"), urdf);
+    return dir_ / yaml_name_;
+  }
+  static std::string Edit(const std::string& text, const std::string& pattern, const std::string& replacement) {
+    const std::string edited = std::regex_replace(text, std::regex(pattern), replacement);
+    EXPECT_NE(edited, text) << "pattern " << pattern << " did not match";
+    return edited;
   }
   std::filesystem::path WithYaml(const std::string& pattern, const std::string& replacement) {
-    const std::string edited = std::regex_replace(yaml_, std::regex(pattern), replacement);
-    EXPECT_NE(edited, yaml_) << "pattern " << pattern << " did not match";
-    return Write(edited, urdf_);
+    return Write(Edit(yaml_, pattern, replacement), urdf_);
   }
+  std::string name_, yaml_name_;
   testing::TempDir dir_;
   std::string yaml_, urdf_;
+};
+
+class BadConfigTest : public HandCopyTest {
+ protected:
+  BadConfigTest() : HandCopyTest("barrett", "hand.yaml") {}
 };
 
 TEST_F(BadConfigTest, CopyLoads) { EXPECT_NO_THROW(HandModel::Load(Write(yaml_, urdf_))); }
@@ -334,28 +346,9 @@ TEST(FrankaHandTest, JawsSlideAlongYAndCloseToTheMiddle) {
   EXPECT_DOUBLE_EQ(s.joint_values[static_cast<std::size_t>(h.FindJoint("finger_joint1"))], 0.0);
 }
 
-// A copy of the Franka description in a temp dir, edited by regexes.
-class BadGripperTest : public ::testing::Test {
+class BadGripperTest : public HandCopyTest {
  protected:
-  void SetUp() override {
-    const auto src = HandsDir() / "franka";
-    yaml_ = ReadText(src / "franka.yaml");
-    urdf_ = ReadText(src / "franka.urdf");
-    ASSERT_FALSE(yaml_.empty());
-    ASSERT_FALSE(urdf_.empty());
-  }
-  std::filesystem::path Write(const std::string& yaml, const std::string& urdf) {
-    WriteText(dir_ / "gripper.yaml", yaml);
-    WriteText(dir_ / "franka.urdf", urdf);
-    return dir_ / "gripper.yaml";
-  }
-  static std::string Edit(const std::string& text, const std::string& pattern, const std::string& replacement) {
-    const std::string edited = std::regex_replace(text, std::regex(pattern), replacement);
-    EXPECT_NE(edited, text) << "pattern " << pattern << " did not match";
-    return edited;
-  }
-  testing::TempDir dir_;
-  std::string yaml_, urdf_;
+  BadGripperTest() : HandCopyTest("franka", "gripper.yaml") {}
 };
 
 TEST_F(BadGripperTest, CopyLoads) { EXPECT_NO_THROW(HandModel::Load(Write(yaml_, urdf_))); }
