@@ -855,7 +855,7 @@ INSTANTIATE_TEST_SUITE_P(Objects, ProceduralObjectTest,
 // The Franka Hand (parallel jaws, hands/franka) on the same trees: greedy planning finds
 // force-closure grasps on every procedural object, and stable ones (ε >= 0.1) on all but
 // the sphere, which is 80 mm across, the jaws' whole stroke: they meet it only fully
-// open, at its equator's edge (best ε 0.097 over all levels).
+// open, at its equator (all 665 grasps force closure, best ε 0.088 over all levels).
 class GripperPlanTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(GripperPlanTest, GreedyFindsForceClosureAndStableGrasps) {
