@@ -1,7 +1,8 @@
 // pipeline_bench: what the distributed pipeline costs and gains, measured side by side in
 // one run on this machine (issue: DDS overhead <= 5 %, two workers >= 1.8 x one).
 //   1. Candidates simulated per second: planner::Plan in this process (one thread) and
-//      the pipeline with one and with two sim workers, on the same jobs.
+//      the pipeline with one and with two sim workers, and with one worker on two
+//      threads (--threads 2), on the same jobs.
 //   2. The time to ship a 400k-triangle mesh to two reader processes.
 //   3. A job's end-to-end latency for the mug (submit -> GraspSet), decomposition cold
 //      and from the cache.
@@ -96,9 +97,9 @@ int Bench(bool quick) {
                                                  : std::vector<std::string>{"mug", "l_bracket", "cylinder"};
   const auto hand = std::make_shared<const hand::HandModel>(hand::HandModel::Load(hand::HandConfigPath("barrett")));
   std::printf("\n1. candidates simulated per second (mode full, spacing %.3f m, no volumes)\n", spacing);
-  std::printf("%-10s %9s %10s %10s %10s %9s %9s\n", "object", "sims", "plan 1 thr", "1 worker", "2 workers", "1w/plan",
-              "2w/1w");
-  double sum_overhead = 0.0, sum_scale = 0.0;
+  std::printf("%-10s %9s %10s %10s %10s %10s %9s %9s %9s\n", "object", "sims", "plan 1 thr", "1 worker", "2 workers",
+              "1w 2 thr", "1w/plan", "2w/1w", "1w2t/1w");
+  double sum_overhead = 0.0, sum_scale = 0.0, sum_threads = 0.0;
   for (const std::string& object : objects) {
     const geometry::TriangleMesh mesh = objects::MakeObject(object);
     planner::PlannerConfig c = BenchConfig(spacing);
@@ -124,15 +125,30 @@ int Bench(bool quick) {
         rates[w - 1] = PipelineRate(client, rounds, MakeJob(object + "-" + std::to_string(w), mesh, "bench", c), &sims);
       }
     }
-    const double overhead = rates[0] / plan_rate, scale = rates[1] / rates[0];
+    // One worker with a thread per core (dtgrasp-sim-worker --threads 2), in a system of
+    // its own, so that it is the only worker.
+    double threaded = 0.0;
+    {
+      System system(domain, dir);
+      Client client(domain);
+      transport::Participant participant(domain);
+      service::Topics topics(participant);
+      transport::Reader<dtgrasp_msg_PlanRounds> rounds(participant, topics.rounds, transport::qos::State());
+      system.AddWorker("t2", system.prefix(), {"--threads", "2"});
+      std::this_thread::sleep_for(1s);
+      threaded = PipelineRate(client, rounds, MakeJob(object + "-t2", mesh, "bench", c), &sims);
+    }
+    const double overhead = rates[0] / plan_rate, scale = rates[1] / rates[0], threads = threaded / rates[0];
     sum_overhead += overhead;
     sum_scale += scale;
-    std::printf("%-10s %9zu %10.0f %10.0f %10.0f %9.3f %9.3f\n", object.c_str(), sims, plan_rate, rates[0], rates[1],
-                overhead, scale);
+    sum_threads += threads;
+    std::printf("%-10s %9zu %10.0f %10.0f %10.0f %10.0f %9.3f %9.3f %9.3f\n", object.c_str(), sims, plan_rate,
+                rates[0], rates[1], threaded, overhead, scale, threads);
   }
-  std::printf("mean: 1 worker / plan %.3f (DDS overhead %.1f %%), 2 workers / 1 worker %.3f\n",
+  std::printf("mean: 1 worker / plan %.3f (DDS overhead %.1f %%), 2 workers / 1 worker %.3f, "
+              "1 worker with 2 threads / 1 worker %.3f\n",
               sum_overhead / objects.size(), 100.0 * (1.0 - sum_overhead / objects.size()),
-              sum_scale / objects.size());
+              sum_scale / objects.size(), sum_threads / objects.size());
 
   // 2. Shipping a 400k-triangle mesh to two reader processes (no services).
   {
