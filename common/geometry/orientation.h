@@ -1,6 +1,6 @@
 #pragma once
-// Consistent outward winding: what the simulation needs so that every contact normal
-// (the triangle's) points out of the object's material.
+// Consistent outward winding: what the simulation needs so that every triangle's normal,
+// against which it checks each contact's normal, points out of the object's material.
 
 #include <cstddef>
 

@@ -127,6 +127,8 @@ Settings Resolve(const hand::HandModel& hand, const EvalRequest& r) {
 // The cosine of the largest angle, 60 deg, between a contact's normal and the surface's
 // where the surface is smooth (FindContacts).
 constexpr double kLeanCos = 0.5;
+// m: closest points nearer than this give no direction (FindContacts).
+constexpr double kMinGap = 1e-9;
 
 class Simulation {
  public:
@@ -453,7 +455,7 @@ class Simulation {
   // that the link's inflated shapes report (the shape within the contact threshold of the
   // triangle) gives the closest points of the two (Scene::ClosestPair); the contact is
   // the triangle's point, its normal the direction from it to the shape's point (the
-  // triangle's own where they meet or where that direction points into the object). Of
+  // triangle's own where they meet). Of
   // two contacts closer than the merge distance (GraspIt!: 3 mm) on both bodies only the
   // closer pair is kept; then points interior to a planar patch are dropped (below).
   void FindContacts(EvalResult& r) {
@@ -476,8 +478,12 @@ class Simulation {
       scene_.InflatedContacts(l, raw);
       pairs.clear();
       // One pair per shape and triangle: ODE reports several points on one triangle.
+      // Sorted on the whole (shape, triangle, point), so that which point of a pair is kept
+      // (a cylinder's start, Scene::ClosestPair) does not depend on the sort's algorithm.
       std::sort(raw.begin(), raw.end(), [](const internal::RawContact& x, const internal::RawContact& y) {
-        return x.shape != y.shape ? x.shape < y.shape : x.triangle < y.triangle;
+        if (x.shape != y.shape) return x.shape < y.shape;
+        if (x.triangle != y.triangle) return x.triangle < y.triangle;
+        return std::lexicographical_compare(x.p_O.data(), x.p_O.data() + 3, y.p_O.data(), y.p_O.data() + 3);
       });
       unique.clear();
       for (std::size_t i = 0; i < raw.size(); ++i) {
@@ -501,21 +507,30 @@ class Simulation {
         // surface (the object's sharp edge): there no triangle the link touches comes much
         // nearer the shape's point. Where the surface goes on smoothly past the triangle's
         // edge (a tessellated cylinder), a neighbour does: the bodies are not closest
-        // there, and the neighbour's own pair is the contact.
-        if (between.dot(n) < kLeanCos * gap) {
-          double nearest = gap;
+        // there, and the neighbour's own pair is the contact. A pair pointing behind its
+        // triangle (the far face's triangle at an edge the hand touches) is dropped when
+        // another triangle comes as near: that one, on the face the hand is at, gives the
+        // same points with a direction that is its own.
+        const bool behind = !(between.dot(n) > 0.0);
+        if (gap > kMinGap && (behind || between.dot(n) < kLeanCos * gap)) {
+          const double limit = behind ? gap * (1.0 + 1e-9) : kLeanCos * gap;
+          bool nearer = false;
           for (const internal::RawContact& o : unique) {
+            if (o.triangle == c.triangle) continue;
             const auto [oa, ob, ov] = corners(o.triangle);
-            nearest = std::min(nearest, (internal::ClosestOnTriangle(q, *oa, *ob, *ov) - q).norm());
+            if ((internal::ClosestOnTriangle(q, *oa, *ob, *ov) - q).norm() < limit) {
+              nearer = true;
+              break;
+            }
           }
-          if (nearest < kLeanCos * gap) continue;
+          if (nearer) continue;
         }
         Pair pair;
         pair.contact.p_OC = p;
         pair.contact.triangle = c.triangle;
         pair.gap = gap;
-        // Closer than a nanometre the direction is noise.
-        pair.contact.nhat_OC = gap > 1e-9 && between.dot(n) > 0.0 ? Eigen::Vector3d(between / gap) : n;
+        // Closer than a nanometre the direction is noise: the triangle's normal.
+        pair.contact.nhat_OC = gap > kMinGap ? Eigen::Vector3d(between / gap) : n;
         pair.p_OQ = q;
         pairs.push_back(std::move(pair));
       }
@@ -556,7 +571,8 @@ class Simulation {
   // patch's 2-D hull vertices only (GraspIt! reduces contacts sharing a normal so). The
   // plane is as thick as the contact threshold: the contacts of one flat link face share
   // its normal and lie within the threshold of it, however the face is tilted against
-  // the object's (the points inside the hull then move ε by at most that lever).
+  // the object's (a group is within the tolerance of its first member's plane, so at most
+  // twice as thick; the points inside the hull move ε by at most that lever).
   static void DropInteriorOfPlanarPatches(std::vector<Contact>& contacts, double plane_tolerance) {
     // Normals equal to 1e-9; points within 0.1 µm of a hull edge count as on it.
     constexpr double kNormalTol = 1e-9, kTol = 1e-7;
@@ -568,7 +584,7 @@ class Simulation {
       for (std::size_t g = 0; g < leaders.size(); ++g) {
         const Contact& a = contacts[leaders[g]];
         if ((a.nhat_OC - contacts[i].nhat_OC).cwiseAbs().maxCoeff() < kNormalTol &&
-            std::abs(a.nhat_OC.dot(contacts[i].p_OC - a.p_OC)) <= plane_tolerance) {
+            std::abs(a.nhat_OC.dot(contacts[i].p_OC - a.p_OC)) <= std::max(kTol, plane_tolerance)) {
           group[i] = static_cast<int>(g);
           break;
         }

@@ -21,7 +21,7 @@ void EnsureOdeForThisThread();
 struct RawContact {
   Eigen::Vector3d p_O;
   std::uint32_t triangle;
-  int shape = -1;  ///< the shape that met it (Scene::ClosestOnShape)
+  int shape = -1;  ///< the shape that met it (Scene::ClosestPair)
 };
 
 class Scene {
@@ -51,7 +51,8 @@ class Scene {
   /// The closest points of triangle abc (in O) and the shape that reported `contact` (the
   /// shape itself, not inflated, as last placed): p_O on the triangle, q_O on the shape.
   /// Exact for boxes and spheres; for a cylinder, alternating projections from
-  /// contact.p_O. For a triangle that cuts the shape, some common point or a near one.
+  /// contact.p_O. Meant for a triangle clear of the shape (a link within the contact
+  /// threshold, not overlapping); for one that cuts a box the pair is not a common point.
   void ClosestPair(const RawContact& contact, const Eigen::Vector3d& a_O, const Eigen::Vector3d& b_O,
                    const Eigen::Vector3d& c_O, Eigen::Vector3d& p_O, Eigen::Vector3d& q_O) const;
   /// p_O of each shape's centre of link `link` as last placed.

@@ -47,8 +47,9 @@ bool MeshQueriesRunInParallel();
 /// The hand and one object, immutable; share it between threads.
 class SimModel {
  public:
-  /// `mesh` in O, metres: the object as given (not simplified). Contact normals are its
-  /// triangles', so the winding is first made consistent and outward per component
+  /// `mesh` in O, metres: the object as given (not simplified). Its triangles' normals
+  /// tell the contacts which side is outside (docs/method.md §6), so the winding is first
+  /// made consistent and outward per component
   /// (geometry::OrientOutward: faces flipped in the file, meshes wound inside out, closed
   /// or open). Computes the centre of mass and max radius for the quality.
   /// Throws geometry::MeshError for an invalid mesh (non-finite vertex, bad index, no

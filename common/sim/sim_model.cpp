@@ -14,8 +14,9 @@ SimModel::SimModel(std::shared_ptr<const hand::HandModel> hand, geometry::Triang
   if (!hand_) throw std::invalid_argument("SimModel: no hand model");
   mesh_.Validate("object mesh");
   if (mesh_.triangles.empty()) throw geometry::MeshError("object mesh: no triangles");
-  // Contact normals are the triangles': every component's winding made consistent and
-  // outward (a mesh with some faces flipped, or wound inside out, closed or open).
+  // The triangles' normals tell the contacts which side is outside: every component's
+  // winding made consistent and outward (a mesh with some faces flipped, or wound inside
+  // out, closed or open).
   geometry::OrientOutward(mesh_);
   const geometry::Topology topology = geometry::AnalyzeTopology(mesh_);
   const geometry::MassProperties mass = geometry::ComputeMassProperties(mesh_, topology);

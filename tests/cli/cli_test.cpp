@@ -147,11 +147,12 @@ TEST(CliTest, PlanCullsOnATableAndRefusesABadOctree) {
 // and `evaluate` with the same obstacle options reproduces every grasp bit for bit.
 TEST(CliTest, PlanOnATableRecordsItAndEvaluateWithTheTableReproducesEachGrasp) {
   TempDir dir;
-  // A 5 x 8 x 7 cm block on the table: only grasps from above start clear of it (the open
-  // hand spans about 33 cm), and the fingers, wrapping the block's sides, reach down to the
-  // table. (The procedural objects' best grasps mostly keep clear of it.)
-  const fs::path object = dir / "block.stl", out = dir / "out";
-  geometry::SaveMesh(objects::MakeBox(0.05, 0.08, 0.07), object);
+  // The procedural superquadric on the table: the open hand spans about 33 cm, so nearly
+  // every start pose meets the table, and the grasp that remains closes a finger on it.
+  // (The other procedural objects' reported grasps keep clear of the table; grasps whose
+  // fingers reach it first close on nothing and are missed.)
+  const fs::path object = dir / "superquadric.stl", out = dir / "out";
+  ASSERT_EQ(RunCommand(kCli + " make-object superquadric -o " + Quote(object.string())).exit_code, 0);
   const auto r = RunCommand(kCli + " plan " + Quote(object.string()) + " --no-cache --mode full --top 5 --table -o " +
                             Quote(out.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -244,13 +244,13 @@ TEST(PlannerTest, GreedyDescendsLevelByLevelToTheFirstLevelThatReachesTheThresho
 // superquadric is one block around the whole L, and its approach points lie on the
 // block's faces 25.4 mm apart: those that face an arm's edge sit off the arm's
 // mid-plane, so a jaw lands on the edge or the grasp is lopsided (root's best ε 0.000–
-// 0.071 on these nine). Level 2's superquadrics are the two arms, and their points face
-// the edges themselves (best ε 0.19–0.37). Measured over 81 brackets (arms 130–150 ×
-// 85–95 mm, 13–15 mm thick, 90–100 mm wide; bench/planner/descent_bench): the root's
-// best ε is below 0.1 on 80 (0.000–0.101); level 2 reaches 0.1 on all 81 (0.138–0.366).
-// The root's best is the best of some 150 candidates, and with other contact models it
-// came within reach of 0.1 on a fifth of them, so the test asks it of the family, not of
-// one bracket: greedy plans level by level at the paper's threshold, stops at the first
+// 0.010 on these nine). Level 2's superquadrics are the two arms, and their points face
+// the edges themselves (best ε 0.18–0.21). Measured over 81 brackets (arms 130–150 ×
+// 85–95 mm, 13–15 mm thick, 90–100 mm wide; bench/planner/descent_bench.cpp): the root's
+// best ε is below 0.1 on all 81 (0.000–0.056); level 2 reaches 0.1 on all 81 (0.138–
+// 0.229). The root's best is the best of some 150 candidates, and with earlier contact
+// models it came within reach of 0.1 on a fifth of them, so the test asks it of the
+// family, not of one bracket: greedy plans level by level at the paper's threshold, stops at the first
 // level reaching it, never needs more than level 2, and descends past the root on most
 // of the nine.
 TEST(PlannerTest, GreedyDescendsOnWideLBracketsWhereTheRootsCandidatesFail) {
@@ -303,7 +303,7 @@ TEST(PlannerTest, GreedyDescendsOnWideLBracketsWhereTheRootsCandidatesFail) {
                   r.grasps.front().level);
     }
   }
-  // Measured: 9 of 9 (the 81: 80). "Most" leaves room for a millimetre's luck at the root.
+  // Measured: 9 of 9 (the 81: 81). "Most" leaves room for a millimetre's luck at the root.
   EXPECT_GT(2 * descended, variants) << "greedy went past the root on " << descended << " of " << variants;
 }
 

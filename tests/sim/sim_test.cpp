@@ -230,6 +230,26 @@ double SphereContactLean(const SimModel& model) {
   return std::acos(1.0 - model.hand().settings().contact_threshold / 0.04) + 1.0 * kDeg;
 }
 
+TEST(SimTest, APalmFlatOnTheBoxsTopHasItsNormalAlsoAtTheEdges) {
+  // The palm lies on the box's 6 x 9 cm top and reaches past its edges. Where it touches an
+  // edge, the triangle of the side face gives the same closest points as the top's, with a
+  // direction at 90 deg to its own normal; the contact there is the top's, normal +z.
+  const Case c = BoxCase();
+  SimModel model(Barrett(), c.make());
+  SimData data(model);
+  const EvalResult r = Simulate(c, model, data).result;
+  ASSERT_EQ(r.status, EvalStatus::kGrasped);
+  int palm = 0, at_edges = 0;
+  for (const Contact& k : r.contacts) {
+    if (k.link_name != "palm") continue;
+    ++palm;
+    at_edges += std::abs(std::abs(k.p_OC.x()) - 0.03) < 1e-6 || std::abs(std::abs(k.p_OC.y()) - 0.045) < 1e-6;
+    EXPECT_GT(k.nhat_OC.z(), 1.0 - 1e-9) << k.p_OC.transpose() << " n " << k.nhat_OC.transpose();
+  }
+  EXPECT_GT(palm, 0);
+  EXPECT_GT(at_edges, 0);
+}
+
 TEST(SimTest, ContactsOnTheSphereLieOnItWithRadialNormals) {
   const Case c = SphereCase();
   SimModel model(Barrett(), c.make());
@@ -400,7 +420,7 @@ TEST(SimTest, InsideOutMeshGivesOutwardNormals) {
 
 TEST(SimTest, AClosedRodWoundInsideOutAlongTheDiagonalGivesOutwardNormals) {
   // 1 cm x 1 cm x 20 cm along (1, 1, 1): it fills about 1% of its bounding box, so only
-  // the sign of its (closed) volume says it is inside out. Grasped across its middle.
+  // the sign of its (closed) volume says it is inside out. The hand comes at its middle.
   const Eigen::Matrix3d R = Eigen::Quaterniond::FromTwoVectors(kZ, Eigen::Vector3d(1, 1, 1)).toRotationMatrix();
   geometry::TriangleMesh rod = objects::MakeBox(0.01, 0.01, 0.2, 4);
   for (auto& v : rod.vertices) v = R * v;
@@ -412,11 +432,10 @@ TEST(SimTest, AClosedRodWoundInsideOutAlongTheDiagonalGivesOutwardNormals) {
   req.spread = 0.0;
   const EvalResult r = Evaluate(model, data, req);
   // The palm lands on the rod's edge; the fingers, whose proximal links stand 14 mm proud
-  // of the palm, close over the 1 cm rod onto each other. A palm alone cannot hold it:
-  // not force closure, the fingers closed on nothing (missed), but the palm's contacts
-  // are reported, and those are what this test is about.
-  ASSERT_EQ(r.status, EvalStatus::kMissed);
-  EXPECT_FALSE(r.force_closure);
+  // of the palm, close over the 1 cm rod onto each other. The palm's contacts are reported
+  // (the palm alone, on a 90 deg edge with μ = 1, is on the boundary of force closure, so
+  // the status is not what this test is about).
+  ASSERT_NE(r.status, EvalStatus::kStartInCollision);
   ASSERT_FALSE(r.contacts.empty());
   const Eigen::Vector3d u = R * kZ;
   for (const Contact& k : r.contacts) {  // away from the rod's axis
