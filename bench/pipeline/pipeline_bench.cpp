@@ -66,6 +66,27 @@ double PipelineRate(Client& client, transport::Reader<dtgrasp_msg_PlanRounds>& r
   return static_cast<double>(set->stats.simulated) / ((last_us - first_us) / 1e6);
 }
 
+// The services on `domain` (workers to be added) and what PipelineRate needs to follow
+// a job: a client and a reader of the rounds.
+struct Pipeline {
+  Pipeline(int domain, const TempDir& dir)
+      : system(domain, dir),
+        client(domain),
+        participant(domain),
+        topics(participant),
+        rounds(participant, topics.rounds, transport::qos::State()) {}
+  /// PipelineRate of `job`, a second after the workers were added (joined before it starts).
+  double Rate(const messages::Job& job, std::size_t* simulated) {
+    std::this_thread::sleep_for(1s);
+    return PipelineRate(client, rounds, job, simulated);
+  }
+  System system;
+  Client client;
+  transport::Participant participant;
+  service::Topics topics;
+  transport::Reader<dtgrasp_msg_PlanRounds> rounds;
+};
+
 int Receive(const std::string& id, int domain) {
   service::UseLoopbackConfigUnlessSet();
   transport::Participant participant(domain);
@@ -114,29 +135,19 @@ int Bench(bool quick) {
     double rates[2] = {0.0, 0.0};
     std::size_t sims = 0;
     {
-      System system(domain, dir);
-      Client client(domain);
-      transport::Participant participant(domain);
-      service::Topics topics(participant);
-      transport::Reader<dtgrasp_msg_PlanRounds> rounds(participant, topics.rounds, transport::qos::State());
+      Pipeline pipeline(domain, dir);
       for (int w = 1; w <= 2; ++w) {
-        system.AddWorker("w" + std::to_string(w));
-        std::this_thread::sleep_for(1s);  // joined before the job starts
-        rates[w - 1] = PipelineRate(client, rounds, MakeJob(object + "-" + std::to_string(w), mesh, "bench", c), &sims);
+        pipeline.system.AddWorker("w" + std::to_string(w));
+        rates[w - 1] = pipeline.Rate(MakeJob(object + "-" + std::to_string(w), mesh, "bench", c), &sims);
       }
     }
     // One worker with a thread per core (dtgrasp-sim-worker --threads 2), in a system of
     // its own, so that it is the only worker.
     double threaded = 0.0;
     {
-      System system(domain, dir);
-      Client client(domain);
-      transport::Participant participant(domain);
-      service::Topics topics(participant);
-      transport::Reader<dtgrasp_msg_PlanRounds> rounds(participant, topics.rounds, transport::qos::State());
-      system.AddWorker("t2", system.prefix(), {"--threads", "2"});
-      std::this_thread::sleep_for(1s);
-      threaded = PipelineRate(client, rounds, MakeJob(object + "-t2", mesh, "bench", c), &sims);
+      Pipeline pipeline(domain, dir);
+      pipeline.system.AddWorker("t2", pipeline.system.prefix(), {"--threads", "2"});
+      threaded = pipeline.Rate(MakeJob(object + "-t2", mesh, "bench", c), &sims);
     }
     const double overhead = rates[0] / plan_rate, scale = rates[1] / rates[0], threads = threaded / rates[0];
     sum_overhead += overhead;

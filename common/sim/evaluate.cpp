@@ -455,9 +455,9 @@ class Simulation {
   // that the link's inflated shapes report (the shape within the contact threshold of the
   // triangle) gives the closest points of the two (Scene::ClosestPair); the contact is
   // the triangle's point, its normal the direction from it to the shape's point (the
-  // triangle's own where they meet). Of
-  // two contacts closer than the merge distance (GraspIt!: 3 mm) on both bodies only the
-  // closer pair is kept; then points interior to a planar patch are dropped (below).
+  // triangle's own where they meet). Of two contacts closer than the merge distance
+  // (GraspIt!: 3 mm) on both bodies only the closer pair is kept; then points interior to
+  // a planar patch are dropped (below).
   void FindContacts(EvalResult& r) {
     const geometry::TriangleMesh& mesh = model_.mesh();
     const auto& normals = model_.triangle_normals();
@@ -511,8 +511,9 @@ class Simulation {
         // triangle (the far face's triangle at an edge the hand touches) is dropped when
         // another triangle comes as near: that one, on the face the hand is at, gives the
         // same points with a direction that is its own.
-        const bool behind = !(between.dot(n) > 0.0);
-        if (gap > kMinGap && (behind || between.dot(n) < kLeanCos * gap)) {
+        const double along = between.dot(n);
+        const bool behind = !(along > 0.0);
+        if (gap > kMinGap && (behind || along < kLeanCos * gap)) {
           const double limit = behind ? gap * (1.0 + 1e-9) : kLeanCos * gap;
           bool nearer = false;
           for (const internal::RawContact& o : unique) {
