@@ -11,7 +11,9 @@
 //      every 90°), (b) random directions uniform on the sphere aimed at the centre of
 //      mass (approach along the ray, random roll). The hand starts 80 mm off the surface
 //      point (as the planner's standoff). At budgets of 100, 300, 1000 simulations (the
-//      tree: PlannerConfig::max_simulations, mode full; the baselines: the first N of a
+//      tree: mode full planned with PlannerConfig::max_simulations = N, which takes the
+//      most promising N candidates, and "inorder" the first N of the unbudgeted plan in
+//      planning order, as the budget took them before; the baselines: the first N of a
 //      seeded shuffle of their candidate list): best ε, ε of the 10th distinct grasp, mean
 //      ε of the top 10 distinct grasps (planner::ClusterDistinct, default DistinctConfig;
 //      a missing grasp counts as 0); and the simulations and time to the first stable
@@ -19,7 +21,7 @@
 //      The tree's time includes candidate generation but not the decomposition (reported
 //      separately: it is made once per object and cached by the application).
 //   3. Tree + local refinement (planner/refine.h) at the same total budgets (refinement's
-//      simulations included; by default the rounds get 50%, refinement of the best 10
+//      simulations included; by default the rounds get 70%, refinement of the best 10
 //      distinct grasps at most 40 each the rest): best ε and mean ε of the top 10 distinct
 //      grasps, and its ratio to the better of the two baselines on each object.
 //
@@ -554,20 +556,20 @@ int main(int argc, char** argv) {
 
     // ---- 2. tree vs brute force at equal budgets
     std::map<std::string, Run> runs;
-    {
+    // The tree is planned at each budget: the budget chooses which candidates it takes
+    // (PlannerConfig::max_simulations), so a smaller budget's plan is not a prefix of a
+    // larger one's. runs["tree"] is the largest budget's (the milestones).
+    std::map<long, Run> tree_at;
+    for (long b : budgets) {
       planner::PlannerConfig c = BaseConfig();
       c.mode = planner::Mode::kFull;
-      c.max_simulations = max_budget;
-      runs["tree"] = PlanRun(model, tree, c, nullptr);
-      // Cross-check: the budgeted plan is the prefix of the unbudgeted one (planning order).
-      const std::size_t n = runs["tree"].evals.size();
-      for (std::size_t i = 0; i < n && i < full_run.evals.size(); ++i)
-        if (runs["tree"].evals[i].candidate.id != full_run.evals[i].candidate.id ||
-            runs["tree"].evals[i].result.epsilon != full_run.evals[i].result.epsilon) {
-          std::printf("WARNING: %s: budgeted plan differs from the full plan at simulation %zu\n", obj.name.c_str(), i);
-          break;
-        }
+      c.max_simulations = static_cast<std::size_t>(b);
+      tree_at[b] = PlanRun(model, tree, c, nullptr);
     }
+    runs["tree"] = tree_at.at(budgets.back());
+    // The same plan taking the first N candidates in planning order (the root's first),
+    // as the budget did before it chose the most promising: the unbudgeted plan's prefix.
+    runs["inorder"] = full_run;
     std::size_t rays = 0, hits = 0, back_faces = 0, boxray_total = 0;
     double boxray_gen = 0.0, random_gen = 0.0;
     {
@@ -621,12 +623,13 @@ int main(int argc, char** argv) {
                   obj.name.c_str(), model.mesh().triangles.size(), full.stats.generated, decomp_s, rays, hits,
                   back_faces, boxray_total, model.watertight() ? "yes" : "no", boxray_gen, random_gen);
     table2 << line;
-    for (const char* m : {"tree", "boxray", "random"}) {
+    for (const char* m : {"tree", "inorder", "boxray", "random"}) {
       const Run& run = runs[m];
       std::vector<double> per_budget_mean, per_budget_best, per_budget_tenth;
       for (long b : budgets) {
-        const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(b), run.evals.size());
-        const std::vector<double> eps = DistinctEpsilons(run.evals, n);
+        const Run& at = std::string(m) == "tree" ? tree_at.at(b) : run;
+        const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(b), at.evals.size());
+        const std::vector<double> eps = DistinctEpsilons(at.evals, n);
         std::size_t stable = 0;
         for (double e : eps) stable += e >= kThreshold;
         per_budget_mean.push_back(MeanTop(eps));
@@ -687,14 +690,15 @@ int main(int argc, char** argv) {
   std::map<std::string, std::vector<double>> mean_by_method;
   for (std::size_t b = 0; b < budgets.size(); ++b) {
     std::map<std::string, double> avg;
-    for (const char* m : {"tree", "boxray", "random"}) {
+    for (const char* m : {"tree", "inorder", "boxray", "random"}) {
       double s = 0;
       for (const auto& v : mean10[m]) s += v[b];
       avg[m] = s / static_cast<double>(objects.size());
       mean_by_method[m].push_back(avg[m]);
     }
-    std::vector<double> r_box, r_rand, rb_box, rb_rand;
+    std::vector<double> r_box, r_rand, rb_box, rb_rand, r_order;
     for (std::size_t o = 0; o < objects.size(); ++o) {
+      if (mean10["tree"][o][b] > 0 && mean10["inorder"][o][b] > 0) r_order.push_back(mean10["tree"][o][b] / mean10["inorder"][o][b]);
       if (mean10["tree"][o][b] > 0 && mean10["boxray"][o][b] > 0) r_box.push_back(mean10["tree"][o][b] / mean10["boxray"][o][b]);
       if (mean10["tree"][o][b] > 0 && mean10["random"][o][b] > 0) r_rand.push_back(mean10["tree"][o][b] / mean10["random"][o][b]);
       if (best_eps["tree"][o][b] > 0 && best_eps["boxray"][o][b] > 0) rb_box.push_back(best_eps["tree"][o][b] / best_eps["boxray"][o][b]);
@@ -703,6 +707,8 @@ int main(int argc, char** argv) {
     std::printf("  budget %5ld: mean10 tree %.3f  boxray %.3f  random %.3f | mean10 ratio tree/boxray x%.2f  tree/random x%.2f | best-eps ratio tree/boxray x%.2f  tree/random x%.2f\n",
                 budgets[b], avg["tree"], avg["boxray"], avg["random"], GeoMean(r_box), GeoMean(r_rand), GeoMean(rb_box),
                 GeoMean(rb_rand));
+    std::printf("                mean10 tree taking the first in planning order (inorder) %.3f: tree/inorder x%.2f\n",
+                avg["inorder"], GeoMean(r_order));
   }
   for (const char* base : {"boxray", "random"}) {
     std::vector<double> f, t;

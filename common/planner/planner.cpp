@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
 
 #include "math/clock.h"
 #include "math/errors.h"
@@ -246,9 +247,63 @@ void CheckFinalPose(const environment::Culler* culler, sim::EvalResult& r) {
   }
 }
 
+Eigen::Vector3d CloudCentroid(const superquadric::DecompositionTree& tree) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : tree.points) sum += p;
+  return tree.points.empty() ? sum : Eigen::Vector3d(sum / static_cast<double>(tree.points.size()));
+}
+
+double ApproachRayDistance(const Candidate& candidate, const Eigen::Vector3d& p_O) {
+  const Eigen::Vector3d v = p_O - candidate.p_OA;
+  const double along = v.dot(candidate.approach_O);
+  return along <= 0.0 ? v.norm() : (v - along * candidate.approach_O).norm();
+}
+
+std::vector<std::vector<bool>> MostPromising(const std::vector<const std::vector<Candidate>*>& rounds, std::size_t n,
+                                             const Eigen::Vector3d& p_O) {
+  std::vector<std::vector<bool>> taken;
+  std::size_t total = 0;
+  for (const std::vector<Candidate>* r : rounds) {
+    taken.emplace_back(r->size(), true);
+    total += r->size();
+  }
+  if (total <= n) return taken;
+  struct Entry {
+    double distance;
+    std::size_t round, index;
+  };
+  std::vector<Entry> entries;
+  entries.reserve(total);
+  for (std::size_t r = 0; r < rounds.size(); ++r) {
+    for (std::size_t i = 0; i < rounds[r]->size(); ++i) {
+      entries.push_back({ApproachRayDistance((*rounds[r])[i], p_O), r, i});
+      taken[r][i] = false;
+    }
+  }
+  std::nth_element(entries.begin(), entries.begin() + static_cast<std::ptrdiff_t>(n), entries.end(),
+                   [](const Entry& a, const Entry& b) {
+                     return std::tie(a.distance, a.round, a.index) < std::tie(b.distance, b.round, b.index);
+                   });
+  for (std::size_t k = 0; k < n; ++k) taken[entries[k].round][entries[k].index] = true;
+  return taken;
+}
+
+namespace {
+
+// Keeps the candidates whose mask entry is true, in their order.
+void KeepTaken(std::vector<Candidate>& candidates, const std::vector<bool>& taken) {
+  std::size_t k = 0, out = 0;
+  for (Candidate& c : candidates) {
+    if (taken[k++]) candidates[out++] = std::move(c);
+  }
+  candidates.resize(out);
+}
+
+}  // namespace
+
 Planning::Planning(const superquadric::DecompositionTree& tree, const PlannerConfig& config,
                    const hand::GraspSettings& settings)
-    : tree_(tree), config_(config), settings_(settings) {
+    : tree_(tree), config_(config), settings_(settings), centroid_(CloudCentroid(tree)) {
   config.Validate();
   tree.Validate();
   if (tree.leaves != config.decomposition.leaves) {
@@ -263,15 +318,23 @@ Planning::Planning(const superquadric::DecompositionTree& tree, const PlannerCon
   }
   prepared_.resize(specs_.size());
   end_ = specs_.size();
-  // Outside greedy every round runs (up to the budget), so those are made first: a round
-  // over the cap is refused before anything is simulated. Greedy makes a round's only
-  // when it comes to it (it may stop before).
+  // Outside greedy every round runs (up to the budget), so they are made first: a round
+  // over the cap is refused before anything is simulated, and the budget takes the most
+  // promising candidates of them all. Greedy makes a round's only when it comes to it
+  // (it may stop before).
   if (config.mode != Mode::kGreedy) {
-    std::size_t before = 0;  // candidates of the rounds before r
+    std::vector<const std::vector<Candidate>*> rounds;
     for (std::size_t r = 0; r < specs_.size(); ++r) {
-      if (config.max_simulations > 0 && before >= config.max_simulations) break;  // never reached
       Prepare(r);
-      before += prepared_[r]->level.generated;
+      rounds.push_back(&prepared_[r]->candidates);
+    }
+    if (config.max_simulations > 0) {
+      const std::vector<std::vector<bool>> taken = MostPromising(rounds, config.max_simulations, centroid_);
+      for (std::size_t r = 0; r < specs_.size(); ++r) {
+        const std::size_t before = prepared_[r]->candidates.size();
+        KeepTaken(prepared_[r]->candidates, taken[r]);
+        if (prepared_[r]->candidates.size() < before) stats_.budget_reached = true;
+      }
     }
   }
 }
@@ -320,14 +383,16 @@ std::optional<Round> Planning::NextRound() {
   if (!prepared_[taken_]) Prepare(taken_);
   Round round = std::move(*prepared_[taken_]);
   prepared_[taken_].reset();
-  if (config_.max_simulations > 0) {
-    // Every candidate taken before is simulated (greedy: they were; otherwise: they will
-    // be, as no round taken can be cut off any more), so this is what the budget leaves.
+  if (config_.max_simulations > 0 && config_.mode == Mode::kGreedy) {
+    // (Outside greedy the constructor chose the budget's candidates.) Every candidate
+    // taken before has been simulated, so this is what the budget leaves.
     const std::size_t left = config_.max_simulations - taken_candidates_;
     if (round.candidates.size() >= left) {
-      stats_.budget_reached = round.candidates.size() > left;  // candidates of this round are skipped
-      end_ = taken_ + 1;                                       // the budget ends with this round
-      round.candidates.resize(left);
+      if (round.candidates.size() > left) {  // the round's most promising, in id order
+        stats_.budget_reached = true;
+        KeepTaken(round.candidates, MostPromising({&round.candidates}, left, centroid_).front());
+      }
+      end_ = taken_ + 1;  // the budget ends with this round
     }
   }
   taken_candidates_ += round.candidates.size();

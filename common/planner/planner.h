@@ -74,8 +74,12 @@ struct PlannerConfig {
   /// Simulation threads, [0, kMaxThreads]; 0 = std::thread::hardware_concurrency() (at
   /// most kMaxThreads). The result does not depend on it.
   int threads = 0;
-  /// The simulation budget: stop after this many simulations in total (the first ones in
-  /// planning order), 0 = no limit. PlanStats::budget_reached says when it cut the plan.
+  /// The simulation budget: at most this many simulations in total, 0 = no limit. When
+  /// the plan has more candidates, the budget takes the most promising (MostPromising:
+  /// approach rays passing nearest the object's centroid): outside greedy mode those of
+  /// the whole tree, so a deeper level's may run instead of the root's; in greedy mode
+  /// those of each round, up to what is left. Rounds keep their order, and each simulates
+  /// the candidates taken in id order. PlanStats::budget_reached says when it cut the plan.
   std::size_t max_simulations = 0;
   /// Most candidates one round (one level; mode level=K: its K parts) may have, 0 = no
   /// cap. A round over it is refused before any of it is simulated: that many means an
@@ -235,6 +239,24 @@ class CandidateLimitError : public std::runtime_error {
 /// spread, no volume.
 sim::EvalRequest MakeRequest(const Candidate& candidate, const PlannerConfig& config);
 
+/// The centroid of the decomposed cloud, in O: the mean of tree.points (area-weighted
+/// surface samples). Zero for a tree without points.
+Eigen::Vector3d CloudCentroid(const superquadric::DecompositionTree& tree);
+
+/// How far the candidate's approach ray {p_OA + t approach_O : t >= 0} passes from p_O, m
+/// (|p_O - p_OA| when p_O lies behind the approach point). The budget's measure of
+/// promise: ε takes its torques about the centre of mass, and a hand closing around a
+/// line through it tends to balance them best (on the bench's objects, taking the
+/// budget's candidates by it raised the mean ε of the top 10 distinct grasps at 100
+/// simulations by about a tenth).
+double ApproachRayDistance(const Candidate& candidate, const Eigen::Vector3d& p_O);
+
+/// Of the candidates of `rounds` (taken in that order), which `n` are the most promising:
+/// the smallest ApproachRayDistance to p_O, ties by round, then position. Returns one
+/// mask per round (true = taken); all true when there are at most n.
+std::vector<std::vector<bool>> MostPromising(const std::vector<const std::vector<Candidate>*>& rounds, std::size_t n,
+                                             const Eigen::Vector3d& p_O);
+
 /// Candidates of the given nodes, in id order (node ascending, then point, orientation).
 /// Throws std::out_of_range for a node id outside the tree, as GenerateCandidates.
 std::vector<Candidate> NodeCandidates(const superquadric::DecompositionTree& tree,
@@ -314,13 +336,14 @@ sim::EvalResult EvaluateCandidate(const sim::SimModel& model, sim::SimData& data
 /// results. Outside greedy mode nothing depends on results (every round up to the budget
 /// runs), so rounds may be taken ahead: NextRound gives the next one while earlier ones
 /// are still in progress, and the distributed pipeline simulates them all at once. The
-/// plan is the same either way: the budget cut falls on the same candidates (it counts
-/// the candidates taken, which outside greedy mode are exactly those simulated before).
+/// plan is the same either way: outside greedy mode the budget's candidates are chosen
+/// over the whole tree when the Planning is made (PlannerConfig::max_simulations), before
+/// any result exists; in greedy mode in each round, from what is left of it.
 class Planning {
  public:
   /// Validates config and tree as Plan does (same exceptions). Outside greedy mode every
-  /// round the budget reaches is made here, so a round over config.max_candidates
-  /// throws CandidateLimitError before anything is simulated. Keeps references to
+  /// round is made here, so a round over config.max_candidates throws
+  /// CandidateLimitError before anything is simulated. Keeps references to
   /// `tree` and `config`: both must outlive the Planning.
   Planning(const superquadric::DecompositionTree& tree, const PlannerConfig& config,
            const hand::GraspSettings& settings);
@@ -370,6 +393,7 @@ class Planning {
   std::size_t taken_ = 0;  // rounds NextRound gave (those from next_ on are in progress)
   std::size_t end_ = 0;    // rounds the plan runs at most: specs_.size(), or fewer once the budget is spent
   std::size_t taken_candidates_ = 0;  // candidates of the rounds taken (under the budget: to simulate)
+  Eigen::Vector3d centroid_;          // CloudCentroid(tree_): where the budget's candidates aim
   bool done_ = false;
   PlanStats stats_;
   std::vector<Evaluation> evaluations_;

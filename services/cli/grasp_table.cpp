@@ -20,16 +20,16 @@ namespace dtgrasp::cli {
 namespace {
 
 void PrintBudget(const planner::PlanStats& s, const TableContext& context, std::ostream& out) {
-  // The budget cut the last round planned short or ended where later rounds were due.
+  // The budget took the most promising candidates of the rounds planned (in greedy mode
+  // of the last one) and skipped the rest, and the rounds after the last it took from.
   const std::size_t rounds = context.planned_rounds;
   const std::size_t skipped = s.generated - s.simulated;
   out << "simulation budget";
   if (context.budget) out << " of " << *context.budget;
   out << " reached (--budget)";
   if (skipped > 0) {
-    out << ": " << skipped << (skipped == 1 ? " candidate" : " candidates") << " of "
-        << (s.levels.empty() ? std::string("the last level") : "level " + std::to_string(s.levels.back().level))
-        << " not simulated";
+    out << ": " << skipped << (skipped == 1 ? " candidate" : " candidates")
+        << " not simulated (the budget took the most promising)";
   }
   if (!s.levels.empty() && s.levels.size() < rounds) {
     out << (skipped > 0 ? ", " : ": ");

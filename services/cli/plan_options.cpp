@@ -24,7 +24,8 @@ void AddPlannerOptions(CLI::App* cmd, PlannerOptions* opts) {
       ->default_val(c.quality_threshold);
   cmd->add_option("--top", c.top_k, "Distinct grasps to report")->default_val(c.top_k);
   cmd->add_option("--budget", c.max_simulations,
-                  "Stop after this many simulations in all (the first in planning order); 0: no limit")
+                  "Simulate at most this many candidates in all (the most promising: approach rays nearest the "
+                  "centroid); 0: no limit")
       ->check(Unsigned())
       ->default_val(0);
   cmd->add_option("--max-candidates", c.max_candidates,

@@ -503,7 +503,7 @@ TEST(CliTest, PlanWarnsOnALargeObjectAndReportsTheBudget) {
   EXPECT_EQ(Lines(r.err), 1u) << r.err;
   EXPECT_NE(r.out.find("simulated 5 of "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("simulation budget of 5 reached (--budget): "), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find(" candidates of level 1 not simulated, levels 2-6 not planned"), std::string::npos)
+  EXPECT_NE(r.out.find(" candidates not simulated (the budget took the most promising)\n"), std::string::npos)
       << r.out;
   const archive::GraspPlan plan = ReadPlan(out);
   EXPECT_EQ(plan.params().max_simulations(), 5u);

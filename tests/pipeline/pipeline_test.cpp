@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <deque>
 #include <map>
@@ -200,6 +201,8 @@ TEST(PipelineTest, WorkersLostStalledDuplicatedAndLateGiveExactlyPlansResultForT
       // greedy descends three levels on the moved-off tree
       {"cylinder-greedy", &cylinder, WithUpperLevelsMovedOff(cylinder.tree, 3), Config(planner::Mode::kGreedy)},
       {"mug-budget", &mug, mug.tree, Config(planner::Mode::kFull, 300)},
+      // so small that the budget takes nothing of some levels: rounds of no candidates
+      {"mug-small-budget", &mug, mug.tree, Config(planner::Mode::kFull, 20)},
   };
   Faults faults;
   faults.kill_at = 5;
@@ -222,6 +225,11 @@ TEST(PipelineTest, WorkersLostStalledDuplicatedAndLateGiveExactlyPlansResultForT
   EXPECT_EQ(out.at("cylinder-greedy").stats.levels.size(), 3u);
   EXPECT_TRUE(out.at("cylinder-greedy").stats.greedy_stopped);
   EXPECT_TRUE(out.at("mug-budget").stats.budget_reached);
+  const planner::PlanStats& small = out.at("mug-small-budget").stats;
+  EXPECT_EQ(small.simulated, 20u);
+  EXPECT_EQ(small.levels.size(), static_cast<std::size_t>(mug.tree.levels()));
+  EXPECT_TRUE(std::any_of(small.levels.begin(), small.levels.end(),
+                          [](const planner::LevelStats& l) { return l.simulated == 0; }));
 }
 
 // Full mode queues every round at the start. The results come back last round first;

@@ -138,20 +138,88 @@ TEST(PlannerTest, LevelKPlansOnlyThatLevelsDecomposition) {
   }
 }
 
-TEST(PlannerTest, SimulationBudgetCutsThePlanInOrder) {
+// The distance from p to the ray from a along u (unit), computed here on its own.
+double RayDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& u) {
+  const double t = std::max(0.0, (p - a).dot(u));
+  return (p - (a + t * u)).norm();
+}
+
+// The ids of the n candidates of `evaluations` (planning order) whose approach rays pass
+// nearest the tree's cloud's centroid, ties by planning order.
+std::set<CandidateId> NearestCentroid(const std::vector<Evaluation>& evaluations,
+                                      const superquadric::DecompositionTree& tree, std::size_t n) {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : tree.points) centroid += p / static_cast<double>(tree.points.size());
+  std::vector<std::pair<double, std::size_t>> by_distance;
+  for (std::size_t i = 0; i < evaluations.size(); ++i) {
+    const Candidate& c = evaluations[i].candidate;
+    by_distance.push_back({RayDistance(centroid, c.p_OA, c.approach_O), i});
+  }
+  std::sort(by_distance.begin(), by_distance.end());
+  std::set<CandidateId> ids;
+  for (std::size_t k = 0; k < n; ++k) ids.insert(evaluations[by_distance[k].second].candidate.id);
+  return ids;
+}
+
+// Outside greedy the budget takes the most promising candidates of the whole tree (their
+// approach rays nearest the centroid), not the first in planning order, and simulates
+// them round by round, in id order, exactly as without the budget.
+TEST(PlannerTest, ABudgetTakesTheMostPromisingCandidatesOfTheWholeTree) {
   const Scene& scene = GetScene("mug");
   PlannerConfig c = TestConfig(Mode::kFull);
   const PlanResult full = Plan(*scene.model, scene.tree, c);
-  c.max_simulations = 150;
+  constexpr std::size_t kBudget = 60;
+  ASSERT_GT(full.stats.levels.front().simulated, kBudget);  // the first in order would all be the root's
+  c.max_simulations = kBudget;
   const PlanResult cut = Plan(*scene.model, scene.tree, c);
-  EXPECT_EQ(cut.stats.simulated, 150u);
+  EXPECT_EQ(cut.stats.simulated, kBudget);
   EXPECT_TRUE(cut.stats.budget_reached);
-  ASSERT_EQ(cut.evaluations.size(), 150u);
-  for (std::size_t i = 0; i < 150; ++i) {
-    EXPECT_EQ(cut.evaluations[i].candidate.id, full.evaluations[i].candidate.id);
-    EXPECT_EQ(cut.evaluations[i].epsilon(), full.evaluations[i].epsilon());
+  ASSERT_EQ(cut.evaluations.size(), kBudget);
+  // (An approximate tie at the 60th would make the sets differ by floating point: the
+  // distances here are apart by far more.)
+  std::set<CandidateId> ids;
+  for (const Evaluation& e : cut.evaluations) ids.insert(e.candidate.id);
+  EXPECT_EQ(ids, NearestCentroid(full.evaluations, scene.tree, kBudget));
+  const std::map<CandidateId, const Evaluation*> by_id = [&] {
+    std::map<CandidateId, const Evaluation*> m;
+    for (const Evaluation& e : full.evaluations) m.emplace(e.candidate.id, &e);
+    return m;
+  }();
+  std::set<int> levels;
+  for (std::size_t i = 0; i < cut.evaluations.size(); ++i) {
+    const Evaluation& e = cut.evaluations[i];
+    levels.insert(e.candidate.level);
+    if (i > 0) {
+      EXPECT_LT(cut.evaluations[i - 1].candidate.id, e.candidate.id) << "not in planning order";
+    }
+    EXPECT_EQ(e.epsilon(), by_id.at(e.candidate.id)->epsilon());
+    EXPECT_EQ(e.result.X_OH.matrix(), by_id.at(e.candidate.id)->result.X_OH.matrix());
   }
-  EXPECT_GT(cut.stats.levels.back().generated, cut.stats.levels.back().simulated);
+  EXPECT_GT(levels.size(), 1u) << "the budget took only the root's candidates";
+  EXPECT_LT(cut.stats.levels.front().simulated, cut.stats.levels.front().generated);
+  ExpectStatsConsistent(cut, 0.1);
+}
+
+// In greedy mode the budget takes a round's most promising candidates, from what is left.
+TEST(PlannerTest, UnderABudgetGreedyTakesTheRoundsMostPromisingCandidates) {
+  const Scene& scene = GetScene("mug");
+  PlannerConfig c = TestConfig(Mode::kGreedy);
+  const PlanResult free = Plan(*scene.model, scene.tree, c);
+  ASSERT_EQ(free.stats.levels.size(), 1u);
+  const std::size_t budget = free.stats.simulated / 3;
+  c.max_simulations = budget;
+  const PlanResult cut = Plan(*scene.model, scene.tree, c);
+  EXPECT_EQ(cut.stats.simulated, budget);
+  EXPECT_TRUE(cut.stats.budget_reached);
+  EXPECT_FALSE(cut.stats.greedy_stopped);
+  std::set<CandidateId> ids;
+  for (std::size_t i = 0; i < cut.evaluations.size(); ++i) {
+    ids.insert(cut.evaluations[i].candidate.id);
+    if (i > 0) {
+      EXPECT_LT(cut.evaluations[i - 1].candidate.id, cut.evaluations[i].candidate.id);
+    }
+  }
+  EXPECT_EQ(ids, NearestCentroid(free.evaluations, scene.tree, budget));
   ExpectStatsConsistent(cut, 0.1);
 }
 
@@ -166,12 +234,14 @@ TEST(PlannerTest, ABudgetEndingWhereGreedyStopsAnywayIsNotReportedAsReached) {
   EXPECT_TRUE(exact.stats.greedy_stopped);
   EXPECT_FALSE(exact.stats.budget_reached);
   EXPECT_EQ(exact.stats.simulated, free.stats.simulated);
-  // In full mode the same budget does cut the plan: later levels are skipped.
+  // In full mode the same budget does cut the plan: it takes the most promising
+  // candidates of every level, so some of the root's make way for deeper levels'.
   c.mode = Mode::kFull;
   const PlanResult full_cut = Plan(*scene.model, scene.tree, c);
   EXPECT_TRUE(full_cut.stats.budget_reached);
   EXPECT_FALSE(full_cut.stats.greedy_stopped);
-  EXPECT_EQ(full_cut.stats.levels.size(), 1u);
+  EXPECT_EQ(full_cut.stats.simulated, free.stats.simulated);
+  EXPECT_GT(full_cut.stats.levels.size(), 1u);
 }
 
 // --- the greedy descent (fixture/planned_scene.h says why the upper levels are moved off) ---
@@ -380,7 +450,8 @@ TEST(PlannerTest, ARoundOverTheCandidateCapIsRefusedBeforeSimulating) {
 
 // Outside greedy every round runs, so a later round over the cap is refused before the
 // first is simulated (it used to simulate level 1, then fail at level 2 with nothing to
-// show); a budget that ends before that round lets the plan run.
+// show); under a budget too, which may take candidates of any round. Greedy meets the
+// cap only in a round it comes to.
 TEST(PlannerTest, FullRefusesALaterRoundOverTheCapBeforeSimulatingAny) {
   const Scene& scene = GetScene("mug");
   PlannerConfig c = TestConfig(Mode::kFull);
@@ -396,10 +467,12 @@ TEST(PlannerTest, FullRefusesALaterRoundOverTheCapBeforeSimulatingAny) {
   EXPECT_THROW(Plan(*scene.model, scene.tree, c, [&](const PlanProgress& p) { simulated += static_cast<int>(p.done); }),
                CandidateLimitError);
   EXPECT_EQ(simulated, 0);
-  c.max_simulations = count[1];  // the budget ends with level 1: the big round never comes
-  const PlanResult cut = Plan(*scene.model, scene.tree, c);
-  EXPECT_EQ(cut.stats.simulated, count[1]);
-  EXPECT_EQ(cut.stats.levels.size(), 1u);
+  c.max_simulations = count[1];
+  EXPECT_THROW(Plan(*scene.model, scene.tree, c), CandidateLimitError);
+  c.mode = Mode::kGreedy;  // the mug's root reaches the threshold: the big round never comes
+  const PlanResult greedy = Plan(*scene.model, scene.tree, c);
+  EXPECT_TRUE(greedy.stats.greedy_stopped);
+  EXPECT_EQ(greedy.stats.levels.size(), 1u);
 }
 
 TEST(PlannerTest, ObjectsFarOutsideTheHandsScaleAreRecognised) {
@@ -614,29 +687,36 @@ TEST(PlanningTest, OutsideGreedyRoundsAreTakenAheadAndCompletedInPlanningOrder) 
   PlannerConfig c = TestConfig(Mode::kFull);
   const std::size_t level_1 =
       Planning(scene.tree, c, scene.model->hand().settings()).NextRound()->candidates.size();
-  c.max_simulations = level_1 + 3;  // the budget ends in round 2
+  const std::size_t budget = level_1 + 3;  // less than the plan's candidates
+  c.max_simulations = budget;
   Planning planning(scene.tree, c, scene.model->hand().settings());
   EXPECT_TRUE(planning.takes_ahead());
-  std::optional<Round> first = planning.NextRound();
-  std::optional<Round> second = planning.NextRound();  // round 1 still in progress
-  ASSERT_TRUE(first && second);
-  EXPECT_EQ(second->index, 1);
-  EXPECT_EQ(second->candidates.size(), 3u);  // what the budget leaves after round 1
+  // Every round the budget reaches can be taken while the first is still in progress.
+  std::vector<Round> rounds;
+  std::size_t taken = 0;
+  while (std::optional<Round> r = planning.NextRound()) {
+    EXPECT_EQ(r->index, static_cast<int>(rounds.size()));
+    taken += r->candidates.size();
+    rounds.push_back(std::move(*r));
+  }
+  ASSERT_GE(rounds.size(), 2u);
+  EXPECT_EQ(taken, budget);
   EXPECT_TRUE(planning.stats().budget_reached);
-  EXPECT_FALSE(planning.NextRound());  // the budget ends with round 2: nothing more to take
-  EXPECT_EQ(planning.rounds_in_progress(), 2);
+  EXPECT_EQ(planning.rounds_in_progress(), static_cast<int>(rounds.size()));
   EXPECT_FALSE(planning.done());
-  // Round 2 cannot complete before round 1.
-  DTGRASP_EXPECT_THROWS_MESSAGE(planning.CompleteRound(*second, std::vector<sim::EvalResult>(3), 0.0),
-                                std::invalid_argument, "round 2 is not the earliest round in progress");
-  planning.CompleteRound(std::move(*first), std::vector<sim::EvalResult>(level_1), 1.0);
-  EXPECT_FALSE(planning.done());
-  EXPECT_EQ(planning.rounds_in_progress(), 1);
-  planning.CompleteRound(std::move(*second), std::vector<sim::EvalResult>(3), 2.0);
+  // A later round cannot complete before the first.
+  DTGRASP_EXPECT_THROWS_MESSAGE(
+      planning.CompleteRound(rounds[1], std::vector<sim::EvalResult>(rounds[1].candidates.size()), 0.0),
+      std::invalid_argument, "round 2 is not the earliest round in progress");
+  for (std::size_t i = 0; i < rounds.size(); ++i) {
+    EXPECT_FALSE(planning.done());
+    const std::size_t n = rounds[i].candidates.size();
+    planning.CompleteRound(std::move(rounds[i]), std::vector<sim::EvalResult>(n), 1.0);
+    EXPECT_EQ(planning.rounds_in_progress(), static_cast<int>(rounds.size() - i - 1));
+  }
   EXPECT_TRUE(planning.done());
-  EXPECT_EQ(planning.rounds_in_progress(), 0);
-  EXPECT_EQ(planning.stats().simulated, level_1 + 3);
-  EXPECT_EQ(planning.stats().levels.size(), 2u);
+  EXPECT_EQ(planning.stats().simulated, budget);
+  EXPECT_EQ(planning.stats().levels.size(), rounds.size());
   EXPECT_TRUE(planning.stats().budget_reached);
   EXPECT_FALSE(planning.NextRound());
 }
