@@ -1,6 +1,6 @@
 # planner_bench: the paper's experiment (issue 5): multilevel vs single level (Fig. 4) and
 # the decomposition tree vs brute-force samplers at equal simulation budgets.
-add_executable(planner_bench planner_bench.cpp)
+add_executable(planner_bench planner_bench.cpp bench_objects.cpp)
 target_link_libraries(planner_bench PRIVATE dtgrasp::planner dtgrasp::sim dtgrasp::superquadric dtgrasp::objects
                       dtgrasp::geometry dtgrasp::hand dtgrasp::math Threads::Threads)
 

@@ -1,5 +1,7 @@
-// planner_bench: the paper's experiment (issue 5), on the procedural objects and assimp's
-// Wuson model (scaled to 20 cm), Barrett hand, spread 60°, μ 1, fast ε, one thread.
+// planner_bench: the paper's experiment (issue 5), on the procedural objects, assimp's
+// Wuson model (scaled to 20 cm) and four objects where naive sampling should struggle
+// (bench_objects.h: a mug with a thin handle, a pan, a spray bottle, a thin plate),
+// Barrett hand, spread 60°, μ 1, fast ε, one thread.
 //
 //   1. Multilevel vs single level (paper Fig. 4): the ε of the 1st…10th distinct grasp of
 //      mode full against the best single level k chosen a posteriori (the k = 1..n whose
@@ -57,6 +59,7 @@
 #include "planner/ranking.h"
 #include "sim/sim.h"
 #include "superquadric/decomposition.h"
+#include "bench_objects.h"
 
 namespace {
 
@@ -454,6 +457,9 @@ int main(int argc, char** argv) {
     } catch (const std::exception& e) {
       std::printf("Wuson not loaded (%s): skipped\n", e.what());
     }
+  }
+  if (!quick) {
+    for (bench::BenchObject& o : bench::HardObjects()) objects.push_back({o.name, std::move(o.mesh)});
   }
   const std::vector<long> budgets = quick ? std::vector<long>{100, 300} : std::vector<long>{100, 300, 1000};
   const std::size_t max_budget = static_cast<std::size_t>(budgets.back());
