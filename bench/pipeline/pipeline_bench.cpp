@@ -2,14 +2,16 @@
 // one run on this machine (issue: DDS overhead <= 5 %, two workers >= 1.8 x one).
 //   1. Candidates simulated per second: planner::Plan in this process (one thread) and
 //      the pipeline with one and with two sim workers, and with one worker on two
-//      threads (--threads 2), on the same jobs.
+//      threads (--threads 2), on the same jobs: three systems side by side, the jobs
+//      taking turns over --repeats rounds (3), medians of each round's ratios.
 //   2. The time to ship a 400k-triangle mesh to two reader processes.
 //   3. A job's end-to-end latency for the mug (submit -> GraspSet), decomposition cold
 //      and from the cache.
 // Runs the services from the build tree on the loopback configuration (run it through
-// scripts/with-loopback-dds). Usage: pipeline_bench [--quick]
+// scripts/with-loopback-dds). Usage: pipeline_bench [--quick] [--repeats N]
 //   (internally also: pipeline_bench --receive JOB_ID DOMAIN, a reader process of 2.)
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -27,6 +29,12 @@ namespace dtgrasp::testing {
 namespace {
 
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n == 0 ? 0.0 : n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
 
 planner::PlannerConfig BenchConfig(double spacing) {
   planner::PlannerConfig c = messages::ToPlannerConfig(messages::DefaultPlanParams());
@@ -105,56 +113,68 @@ int Receive(const std::string& id, int domain) {
   }
 }
 
-int Bench(bool quick) {
+int Bench(bool quick, int repeats) {
   service::UseLoopbackConfigUnlessSet();
   const int domain = TestDomain();
   TempDir dir;
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   std::printf("pipeline_bench (domain %d, %u hardware threads)\n", domain, std::thread::hardware_concurrency());
 
-  // 1. Simulation rate.
+  // 1. Simulation rate. Three systems at once, on domains of their own (an idle one
+  // waits on its waitsets): one worker, two workers, one worker on two threads. Each
+  // round of the bench runs the job in process and on each system in turn, so that
+  // the machine's load at the time weighs on all of them alike; the ratios are each
+  // round's, and the table gives their medians.
   const double spacing = quick ? 0.02 : 0.012;
+  const int rounds = quick ? 1 : repeats;
   const std::vector<std::string> objects = quick ? std::vector<std::string>{"mug"}
                                                  : std::vector<std::string>{"mug", "l_bracket", "cylinder"};
   const auto hand = std::make_shared<const hand::HandModel>(hand::HandModel::Load(hand::HandConfigPath("barrett")));
-  std::printf("\n1. candidates simulated per second (mode full, spacing %.3f m, no volumes)\n", spacing);
+  std::printf("\n1. candidates simulated per second (mode full, spacing %.3f m, no volumes; medians of %d rounds,\n"
+              "   each running the job in process and on the three systems in turn)\n",
+              spacing, rounds);
   std::printf("%-10s %9s %10s %10s %10s %10s %9s %9s %9s\n", "object", "sims", "plan 1 thr", "1 worker", "2 workers",
               "1w 2 thr", "1w/plan", "2w/1w", "1w2t/1w");
   double sum_overhead = 0.0, sum_scale = 0.0, sum_threads = 0.0;
-  for (const std::string& object : objects) {
-    const geometry::TriangleMesh mesh = objects::MakeObject(object);
-    planner::PlannerConfig c = BenchConfig(spacing);
-    const sim::SimModel model(hand, mesh);
-    const superquadric::DecompositionTree tree = superquadric::DecomposeMesh(mesh, c.decomposition);
-    c.threads = 1;
-    const planner::PlanResult plan = planner::Plan(model, tree, c);
-    double plan_seconds = 0.0;
-    for (const planner::LevelStats& l : plan.stats.levels) plan_seconds += l.seconds;
-    const double plan_rate = plan.stats.simulated / plan_seconds;
-    c.threads = 0;
-    double rates[2] = {0.0, 0.0};
-    std::size_t sims = 0;
-    {
-      Pipeline pipeline(domain, dir);
-      for (int w = 1; w <= 2; ++w) {
-        pipeline.system.AddWorker("w" + std::to_string(w));
-        rates[w - 1] = pipeline.Rate(MakeJob(object + "-" + std::to_string(w), mesh, "bench", c), &sims);
+  {
+    TempDir dirs[3];
+    Pipeline one(domain, dirs[0]), two(domain + 1, dirs[1]), threaded(domain + 2, dirs[2]);
+    one.system.AddWorker("w1");
+    two.system.AddWorker("w1");
+    two.system.AddWorker("w2");
+    threaded.system.AddWorker("t2", threaded.system.prefix(), {"--threads", "2"});
+    for (const std::string& object : objects) {
+      const geometry::TriangleMesh mesh = objects::MakeObject(object);
+      planner::PlannerConfig c = BenchConfig(spacing);
+      const sim::SimModel model(hand, mesh);
+      const superquadric::DecompositionTree tree = superquadric::DecomposeMesh(mesh, c.decomposition);
+      std::vector<double> plan_rate, rate_one, rate_two, rate_threaded, overhead, scale, threads;
+      std::size_t sims = 0;
+      for (int r = 0; r < rounds; ++r) {
+        c.threads = 1;
+        const planner::PlanResult plan = planner::Plan(model, tree, c);
+        double plan_seconds = 0.0;
+        for (const planner::LevelStats& l : plan.stats.levels) plan_seconds += l.seconds;
+        plan_rate.push_back(plan.stats.simulated / plan_seconds);
+        c.threads = 0;
+        const std::string tag = object + "-" + std::to_string(r);
+        rate_one.push_back(one.Rate(MakeJob(tag + "-1w", mesh, "bench", c), &sims));
+        rate_two.push_back(two.Rate(MakeJob(tag + "-2w", mesh, "bench", c), &sims));
+        rate_threaded.push_back(threaded.Rate(MakeJob(tag + "-t2", mesh, "bench", c), &sims));
+        overhead.push_back(rate_one.back() / plan_rate.back());
+        scale.push_back(rate_two.back() / rate_one.back());
+        threads.push_back(rate_threaded.back() / rate_one.back());
       }
+      sum_overhead += Median(overhead);
+      sum_scale += Median(scale);
+      sum_threads += Median(threads);
+      std::printf("%-10s %9zu %10.0f %10.0f %10.0f %10.0f %9.3f %9.3f %9.3f", object.c_str(), sims, Median(plan_rate),
+                  Median(rate_one), Median(rate_two), Median(rate_threaded), Median(overhead), Median(scale),
+                  Median(threads));
+      if (rounds > 1) std::printf("   2w/1w %.3f-%.3f", *std::min_element(scale.begin(), scale.end()),
+                                  *std::max_element(scale.begin(), scale.end()));
+      std::printf("\n");
     }
-    // One worker with a thread per core (dtgrasp-sim-worker --threads 2), in a system of
-    // its own, so that it is the only worker.
-    double threaded = 0.0;
-    {
-      Pipeline pipeline(domain, dir);
-      pipeline.system.AddWorker("t2", pipeline.system.prefix(), {"--threads", "2"});
-      threaded = pipeline.Rate(MakeJob(object + "-t2", mesh, "bench", c), &sims);
-    }
-    const double overhead = rates[0] / plan_rate, scale = rates[1] / rates[0], threads = threaded / rates[0];
-    sum_overhead += overhead;
-    sum_scale += scale;
-    sum_threads += threads;
-    std::printf("%-10s %9zu %10.0f %10.0f %10.0f %10.0f %9.3f %9.3f %9.3f\n", object.c_str(), sims, plan_rate,
-                rates[0], rates[1], threaded, overhead, scale, threads);
   }
   std::printf("mean: 1 worker / plan %.3f (DDS overhead %.1f %%), 2 workers / 1 worker %.3f, "
               "1 worker with 2 threads / 1 worker %.3f\n",
@@ -227,6 +247,17 @@ int Bench(bool quick) {
 
 int main(int argc, char** argv) {
   if (argc == 4 && std::strcmp(argv[1], "--receive") == 0) return dtgrasp::testing::Receive(argv[2], std::atoi(argv[3]));
-  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
-  return dtgrasp::testing::Bench(quick);
+  bool quick = false;
+  int repeats = 3;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--quick") == 0) {
+      quick = true;
+    } else if (std::strcmp(argv[i], "--repeats") == 0 && i + 1 < argc && std::atoi(argv[i + 1]) >= 1) {
+      repeats = std::atoi(argv[++i]);
+    } else {
+      std::fprintf(stderr, "usage: pipeline_bench [--quick] [--repeats N (>= 1, default 3)]\n");
+      return 2;
+    }
+  }
+  return dtgrasp::testing::Bench(quick, repeats);
 }
