@@ -934,15 +934,58 @@ INSTANTIATE_TEST_SUITE_P(Objects, ProceduralObjectTest,
 
 // The Franka Hand (parallel jaws, hands/franka) on the same trees: greedy planning finds
 // force-closure grasps on every procedural object, and stable ones (ε >= 0.1) on all but
-// the sphere, which is 80 mm across, the jaws' whole stroke: they meet it only fully
-// open, at its equator (all 665 grasps force closure, best ε 0.088 over all levels).
+// the sphere, which is 80 mm across, the jaws' whole stroke (BallsAsWideAsTheStroke...
+// below says why).
 class GripperPlanTest : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(GripperPlanTest, GreedyFindsForceClosureAndStableGrasps) {
+const std::shared_ptr<const hand::HandModel>& Franka() {
   static const auto franka =
       std::make_shared<const hand::HandModel>(hand::HandModel::Load(hand::HandConfigPath("franka")));
+  return franka;
+}
+
+bool TouchesLink(const sim::EvalResult& result, const std::string& link) {
+  return std::any_of(result.contacts.begin(), result.contacts.end(),
+                     [&](const sim::Contact& c) { return c.link_name == link; });
+}
+
+// Why the 80 mm sphere has no stable Franka grasp: the open jaws are 80 mm apart, so they
+// graze the ball at its equator and stop the approach there, before the hand's body
+// reaches it, and cannot close further: two jaws alone, whose small patches resist
+// twisting about the line between them little. A ball narrower than the stroke lets the
+// body reach it, the jaws close on its equator, and the grasp is stable.
+TEST(GripperPlanTest, BallsAsWideAsTheStrokeAreHeldByTheJawsAloneNarrowerOnesAlsoByThePalm) {
+  const PlannerConfig c = TestConfig(Mode::kGreedy);
+  {
+    const Scene& scene = GetScene("sphere");
+    const sim::SimModel model(Franka(), scene.model->mesh());
+    ASSERT_NEAR(model.mesh().Bounds().sizes().maxCoeff(), 0.08, 1e-3);
+    const PlanResult r = Plan(model, scene.tree, c);
+    ASSERT_FALSE(r.grasps.empty());
+    EXPECT_LT(r.stats.best_epsilon, 0.1);
+    for (const Grasp& g : r.grasps) {
+      SCOPED_TRACE("rank " + std::to_string(g.rank));
+      EXPECT_FALSE(TouchesLink(g.result, "hand")) << "the body reached the ball";
+      // (The ball's facets let a jaw close a fraction of a millimetre.)
+      for (double q : g.result.joint_values) EXPECT_GT(q, 0.04 - 0.0005) << "a jaw closed";
+    }
+  }
+  for (const double radius : {0.03, 0.035}) {
+    SCOPED_TRACE("ball of radius " + std::to_string(radius));
+    const geometry::TriangleMesh ball = objects::MakeGeodesicSphere(radius, 44);
+    const sim::SimModel model(Franka(), ball);
+    const superquadric::DecompositionTree tree = superquadric::DecomposeMesh(model.mesh(), c.decomposition);
+    const PlanResult r = Plan(model, tree, c);
+    ASSERT_FALSE(r.grasps.empty());
+    EXPECT_GE(r.grasps.front().epsilon, 0.1);
+    EXPECT_TRUE(TouchesLink(r.grasps.front().result, "hand"));
+    for (double q : r.grasps.front().result.joint_values) EXPECT_LT(q, 0.04 - 0.002);
+  }
+}
+
+TEST_P(GripperPlanTest, GreedyFindsForceClosureAndStableGrasps) {
   const Scene& scene = GetScene(GetParam());
-  const sim::SimModel model(franka, scene.model->mesh());
+  const sim::SimModel model(Franka(), scene.model->mesh());
   const PlannerConfig c = TestConfig(Mode::kGreedy);
   const PlanResult r = Plan(model, scene.tree, c);
   ASSERT_FALSE(r.grasps.empty());
