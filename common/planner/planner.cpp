@@ -502,9 +502,6 @@ void AddVolumes(const sim::SimModel& model, PlanResult& result, int threads) {
   AddVolumes(model, result, pool);
 }
 
-namespace {
-
-// The rounds' share of a total budget: all of it less what refinement keeps.
 PlannerConfig RoundsConfig(const PlannerConfig& config) {
   PlannerConfig c = config;
   if (config.max_simulations > 0 && config.refine.top > 0) {
@@ -517,67 +514,99 @@ PlannerConfig RoundsConfig(const PlannerConfig& config) {
   return c;
 }
 
-// Refines the best distinct grasps of `out` and ranks again with what improved.
-void Refine(const sim::SimModel& model, const PlannerConfig& config, internal::WorkerPool& pool,
-            const ProgressCallback& progress, PlanProgress report, PlanResult& out) {
+std::vector<RefineTask> RefineTasks(const PlanResult& ranked, const PlannerConfig& config) {
   const RefineConfig& rc = config.refine;
-  const std::size_t k = std::min(static_cast<std::size_t>(rc.top), out.grasps.size());
-  if (k == 0) return;
+  const std::size_t k = std::min(static_cast<std::size_t>(std::max(rc.top, 0)), ranked.grasps.size());
+  std::vector<RefineTask> tasks;
+  if (k == 0) return tasks;
   std::size_t budget = k * rc.per_grasp;
-  if (config.max_simulations > 0) budget = std::min(budget, config.max_simulations - std::min(config.max_simulations, out.stats.simulated));
-  std::vector<std::size_t> per(k);
-  for (std::size_t i = 0; i < k; ++i) per[i] = std::min(rc.per_grasp, budget / k + (i < budget % k ? 1 : 0));
-  std::vector<Refinement> refined(k);
-  std::mutex progress_mutex;
-  report.refining = true;
-  report.done = 0;
-  report.total = budget;
-  if (progress) progress(report);
-  pool.Run(k, [&](sim::SimData& data, std::size_t i) {
-    const Grasp& g = out.grasps[i];
-    refined[i] = RefineGrasp(g.candidate, g.result, per[i], rc, model.hand(), [&](const Candidate& c) {
-      // Culled as the rounds' candidates are: a start the environment blocks is not
-      // simulated (the attempt counts against the budget) and scores as no grasp.
-      sim::EvalResult r;
-      if (config.culler && CullCandidate(*config.culler, c) != environment::Blocked::kNone) {
-        r.status = sim::EvalStatus::kStartInCollision;
-        r.start_blocked = true;
-        r.X_OH = c.X_OH;
-      } else {
-        r = EvaluateCandidate(model, data, c, config);
-      }
-      if (progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        ++report.done;
-        if (r.status == sim::EvalStatus::kGrasped && r.force_closure) report.best_epsilon = std::max(report.best_epsilon, r.epsilon);
-        progress(report);
-      }
-      return r;
-    });
+  if (config.max_simulations > 0) {
+    budget = std::min(budget, config.max_simulations - std::min(config.max_simulations, ranked.stats.simulated));
+  }
+  for (std::size_t i = 0; i < k; ++i) {
+    const Grasp& g = ranked.grasps[i];
+    tasks.push_back({i, g.candidate, g.result, std::min(rc.per_grasp, budget / k + (i < budget % k ? 1 : 0))});
+  }
+  return tasks;
+}
+
+Refinement RunRefineTask(const sim::SimModel& model, sim::SimData& data, const RefineTask& task,
+                         const PlannerConfig& config, const std::function<void(const sim::EvalResult&)>& on_simulation) {
+  return RefineGrasp(task.candidate, task.start, task.budget, config.refine, model.hand(), [&](const Candidate& c) {
+    // Culled as the rounds' candidates are: a start the environment blocks is not
+    // simulated (the attempt counts against the budget) and scores as no grasp.
+    sim::EvalResult r;
+    if (config.culler && CullCandidate(*config.culler, c) != environment::Blocked::kNone) {
+      r.status = sim::EvalStatus::kStartInCollision;
+      r.start_blocked = true;
+      r.X_OH = c.X_OH;
+    } else {
+      r = EvaluateCandidate(model, data, c, config);
+    }
+    if (on_simulation) on_simulation(r);
+    return r;
   });
+}
+
+void MergeRefinements(PlanResult& ranked, const std::vector<RefineTask>& tasks, const std::vector<Refinement>& refined,
+                      const PlannerConfig& config) {
+  if (tasks.size() != refined.size()) {
+    throw std::invalid_argument("MergeRefinements: " + std::to_string(refined.size()) + " refinements for " +
+                                std::to_string(tasks.size()) + " tasks");
+  }
+  if (tasks.empty()) return;
   // A refined grasp that came to the same grasp as another reported one (not its origin)
   // or as a refined grasp already taken would make two distinct grasps one when ranked
   // again, and the list could lose one of them: it is not taken (its origin stays).
   std::vector<GraspPose> kept;
-  for (const Grasp& g : out.grasps) kept.push_back({g.result.X_OH, g.result.joint_values});
-  std::vector<Evaluation> evaluations = std::move(out.evaluations);
-  PlanStats stats = std::move(out.stats);
-  for (std::size_t i = 0; i < k; ++i) {
+  for (const Grasp& g : ranked.grasps) kept.push_back({g.result.X_OH, g.result.joint_values});
+  std::vector<Evaluation> evaluations = std::move(ranked.evaluations);
+  PlanStats stats = std::move(ranked.stats);
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
     const Refinement& r = refined[i];
     ++stats.refined;
     stats.refinement_simulations += r.simulations;
     if (!r.improved) continue;
     const GraspPose pose{r.result.X_OH, r.result.joint_values};
     bool duplicates = false;
-    for (std::size_t j = 0; j < kept.size() && !duplicates; ++j)
-      duplicates = j != i && SameGrasp(pose, kept[j], config.distinct);
+    for (std::size_t j = 0; j < kept.size() && !duplicates; ++j) {
+      duplicates = j != tasks[i].grasp && SameGrasp(pose, kept[j], config.distinct);
+    }
     if (duplicates) continue;
     kept.push_back(pose);
     ++stats.refined_improved;
     stats.best_epsilon = std::max(stats.best_epsilon, r.result.epsilon);
     evaluations.push_back({r.candidate, r.result});
   }
-  out = RankAndCluster(std::move(evaluations), std::move(stats), config);
+  ranked = RankAndCluster(std::move(evaluations), std::move(stats), config);
+}
+
+namespace {
+
+// Refines the best distinct grasps of `out` (RefineTasks, RunRefineTask on the pool,
+// MergeRefinements), reporting each simulation.
+void Refine(const sim::SimModel& model, const PlannerConfig& config, internal::WorkerPool& pool,
+            const ProgressCallback& progress, PlanProgress report, PlanResult& out) {
+  const std::vector<RefineTask> tasks = RefineTasks(out, config);
+  if (tasks.empty()) return;
+  std::size_t budget = 0;
+  for (const RefineTask& t : tasks) budget += t.budget;
+  std::vector<Refinement> refined(tasks.size());
+  std::mutex progress_mutex;
+  report.refining = true;
+  report.done = 0;
+  report.total = budget;
+  if (progress) progress(report);
+  pool.Run(tasks.size(), [&](sim::SimData& data, std::size_t i) {
+    refined[i] = RunRefineTask(model, data, tasks[i], config, [&](const sim::EvalResult& r) {
+      if (!progress) return;
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      ++report.done;
+      if (r.status == sim::EvalStatus::kGrasped && r.force_closure) report.best_epsilon = std::max(report.best_epsilon, r.epsilon);
+      progress(report);
+    });
+  });
+  MergeRefinements(out, tasks, refined, config);
 }
 
 }  // namespace

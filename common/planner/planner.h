@@ -409,6 +409,41 @@ PlanStats SumRounds(std::vector<LevelStats> levels);
 /// evaluations and config.
 PlanResult RankAndCluster(std::vector<Evaluation> evaluations, PlanStats stats, const PlannerConfig& config);
 
+// --- Refinement's stages (Plan runs them after RankAndCluster when refine.top > 0) -------
+
+/// The rounds' share of a total budget: `config` with max_simulations less what
+/// refinement keeps (RefineConfig::budget_share, at most top x per_grasp); `config`
+/// itself without a budget or refinement. Plan's Planning runs with it.
+PlannerConfig RoundsConfig(const PlannerConfig& config);
+
+/// One grasp to refine: the reported grasp `grasp` (its rank), where it started and what
+/// its simulation gave, and the simulations it may spend.
+struct RefineTask {
+  std::size_t grasp = 0;
+  Candidate candidate;
+  sim::EvalResult start;
+  std::size_t budget = 0;
+};
+
+/// The tasks of refining `ranked`'s best config.refine.top grasps (RankAndCluster's
+/// result): refinement's budget, top x per_grasp or what the total budget leaves after
+/// ranked.stats.simulated, shared out evenly, the first grasps getting the remainder.
+std::vector<RefineTask> RefineTasks(const PlanResult& ranked, const PlannerConfig& config);
+
+/// Runs one task on `data` (RefineGrasp with EvaluateCandidate; a start the culler blocks
+/// is not simulated, counts against the budget and scores as no grasp). `on_simulation`,
+/// if set, is called after each simulation with its result. Deterministic.
+Refinement RunRefineTask(const sim::SimModel& model, sim::SimData& data, const RefineTask& task,
+                         const PlannerConfig& config,
+                         const std::function<void(const sim::EvalResult&)>& on_simulation = {});
+
+/// Takes the refinements (refined[i] of tasks[i]) into `ranked`: counts them, adds the
+/// improved ones as evaluations (unless one lands within the distinct tolerances of
+/// another reported grasp or of a refined grasp taken before: ranked again, the two would
+/// be one), and ranks and clusters again.
+void MergeRefinements(PlanResult& ranked, const std::vector<RefineTask>& tasks, const std::vector<Refinement>& refined,
+                      const PlannerConfig& config);
+
 /// Computes the grasp wrench space volume of each reported grasp from its contacts
 /// (Grasp::volume and result.volume), on `threads` threads (<= 1: the caller's). Throws
 /// std::runtime_error when a thread cannot be started.
