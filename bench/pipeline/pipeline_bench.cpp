@@ -8,7 +8,7 @@
 //   3. A job's end-to-end latency for the mug (submit -> GraspSet), decomposition cold
 //      and from the cache.
 // Runs the services from the build tree on the loopback configuration (run it through
-// scripts/with-loopback-dds). Usage: pipeline_bench [--quick] [--repeats N]
+// scripts/with-loopback-dds). Usage: pipeline_bench [--quick (the mug, one round)] [--repeats N]
 //   (internally also: pipeline_bench --receive JOB_ID DOMAIN, a reader process of 2.)
 
 #include <algorithm>

@@ -294,7 +294,10 @@ namespace {
 void KeepTaken(std::vector<Candidate>& candidates, const std::vector<bool>& taken) {
   std::size_t k = 0, out = 0;
   for (Candidate& c : candidates) {
-    if (taken[k++]) candidates[out++] = std::move(c);
+    if (taken[k++]) {
+      if (&candidates[out] != &c) candidates[out] = std::move(c);
+      ++out;
+    }
   }
   candidates.resize(out);
 }

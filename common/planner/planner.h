@@ -311,7 +311,8 @@ struct Round {
   /// The round's counters so far: level, nodes (ascending), generated, flat_nodes.
   LevelStats level;
   /// The candidates to simulate, in id order: all the round's, or under
-  /// PlannerConfig::max_simulations the first ones up to what is left of the budget.
+  /// PlannerConfig::max_simulations those the budget took (MostPromising; outside greedy
+  /// mode possibly none).
   std::vector<Candidate> candidates;
 };
 
@@ -333,8 +334,8 @@ sim::EvalResult EvaluateCandidate(const sim::SimModel& model, sim::SimData& data
 ///
 /// Rounds are taken (NextRound) and completed (CompleteRound) in planning order. In greedy
 /// mode one round is in progress at a time: whether another follows depends on its
-/// results. Outside greedy mode nothing depends on results (every round up to the budget
-/// runs), so rounds may be taken ahead: NextRound gives the next one while earlier ones
+/// results. Outside greedy mode nothing depends on results (every round runs, some
+/// perhaps with no candidate the budget took), so rounds may be taken ahead: NextRound gives the next one while earlier ones
 /// are still in progress, and the distributed pipeline simulates them all at once. The
 /// plan is the same either way: outside greedy mode the budget's candidates are chosen
 /// over the whole tree when the Planning is made (PlannerConfig::max_simulations), before
@@ -348,7 +349,8 @@ class Planning {
   Planning(const superquadric::DecompositionTree& tree, const PlannerConfig& config,
            const hand::GraspSettings& settings);
 
-  /// Rounds the plan has at most (greedy or the budget may end it sooner).
+  /// Rounds the plan has at most (in greedy mode the greedy stop or the budget may end it
+  /// sooner).
   int planned_rounds() const { return static_cast<int>(specs_.size()); }
   /// No round is left: the plan is over.
   bool done() const { return done_; }
@@ -391,7 +393,7 @@ class Planning {
   std::vector<std::optional<Round>> prepared_;
   std::size_t next_ = 0;   // the next round to complete: the earliest in progress, if any
   std::size_t taken_ = 0;  // rounds NextRound gave (those from next_ on are in progress)
-  std::size_t end_ = 0;    // rounds the plan runs at most: specs_.size(), or fewer once the budget is spent
+  std::size_t end_ = 0;    // rounds the plan runs at most: specs_.size(), or (greedy) fewer once the budget is spent
   std::size_t taken_candidates_ = 0;  // candidates of the rounds taken (under the budget: to simulate)
   Eigen::Vector3d centroid_;          // CloudCentroid(tree_): where the budget's candidates aim
   bool done_ = false;

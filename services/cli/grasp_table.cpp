@@ -23,7 +23,7 @@ void PrintBudget(const planner::PlanStats& s, const TableContext& context, std::
   // The budget took the most promising candidates of the rounds planned (in greedy mode
   // of the last one) and skipped the rest, and the rounds after the last it took from.
   const std::size_t rounds = context.planned_rounds;
-  const std::size_t skipped = s.generated - s.simulated;
+  const std::size_t skipped = s.generated - s.start_blocked - s.approach_blocked - s.simulated;  // culled apart
   out << "simulation budget";
   if (context.budget) out << " of " << *context.budget;
   out << " reached (--budget)";

@@ -175,8 +175,9 @@ TEST(PlannerTest, ABudgetTakesTheMostPromisingCandidatesOfTheWholeTree) {
   EXPECT_EQ(cut.stats.simulated, kBudget);
   EXPECT_TRUE(cut.stats.budget_reached);
   ASSERT_EQ(cut.evaluations.size(), kBudget);
-  // (An approximate tie at the 60th would make the sets differ by floating point: the
-  // distances here are apart by far more.)
+  // (Each approach point's 2-3 orientations share a ray, so distances tie exactly, and
+  // both here and in the planner ties go by planning order; around the 60th the nearest
+  // distinct distances are 0.08 mm apart, far more than rounding.)
   std::set<CandidateId> ids;
   for (const Evaluation& e : cut.evaluations) ids.insert(e.candidate.id);
   EXPECT_EQ(ids, NearestCentroid(full.evaluations, scene.tree, kBudget));
@@ -241,7 +242,10 @@ TEST(PlannerTest, ABudgetEndingWhereGreedyStopsAnywayIsNotReportedAsReached) {
   EXPECT_TRUE(full_cut.stats.budget_reached);
   EXPECT_FALSE(full_cut.stats.greedy_stopped);
   EXPECT_EQ(full_cut.stats.simulated, free.stats.simulated);
-  EXPECT_GT(full_cut.stats.levels.size(), 1u);
+  ASSERT_FALSE(full_cut.stats.levels.empty());
+  EXPECT_LT(full_cut.stats.levels.front().simulated, full_cut.stats.levels.front().generated);
+  EXPECT_TRUE(std::any_of(full_cut.stats.levels.begin() + 1, full_cut.stats.levels.end(),
+                          [](const LevelStats& l) { return l.simulated > 0; }));
 }
 
 // --- the greedy descent (fixture/planned_scene.h says why the upper levels are moved off) ---
@@ -617,8 +621,8 @@ TEST(PlanningTest, StagesRunInAnyOrderGiveExactlyPlansResult) {
     int stop_level;  // 0: the object's own tree; else its upper levels moved off (greedy descends)
   };
   for (const Case& k : {Case{"mug", Mode::kFull, 0, 0, 0}, Case{"cylinder", Mode::kGreedy, 0, 0, 3},
-                        Case{"l_bracket", Mode::kLevel, 4, 0, 0}, Case{"mug", Mode::kFull, 0, 700, 0},
-                        Case{"cylinder", Mode::kGreedy, 0, 150, 3}}) {
+                        Case{"l_bracket", Mode::kLevel, 4, 0, 0}, Case{"mug", Mode::kFull, 0, 300, 0},
+                        Case{"sphere", Mode::kFull, 0, 20, 0}, Case{"cylinder", Mode::kGreedy, 0, 150, 3}}) {
     SCOPED_TRACE(k.object + " " + ModeString(k.mode, k.level) + " budget " + std::to_string(k.budget));
     const Scene& scene = GetScene(k.object);
     const superquadric::DecompositionTree tree =
@@ -691,7 +695,7 @@ TEST(PlanningTest, OutsideGreedyRoundsAreTakenAheadAndCompletedInPlanningOrder) 
   c.max_simulations = budget;
   Planning planning(scene.tree, c, scene.model->hand().settings());
   EXPECT_TRUE(planning.takes_ahead());
-  // Every round the budget reaches can be taken while the first is still in progress.
+  // Every round can be taken while the first is still in progress.
   std::vector<Round> rounds;
   std::size_t taken = 0;
   while (std::optional<Round> r = planning.NextRound()) {
@@ -699,7 +703,9 @@ TEST(PlanningTest, OutsideGreedyRoundsAreTakenAheadAndCompletedInPlanningOrder) 
     taken += r->candidates.size();
     rounds.push_back(std::move(*r));
   }
-  ASSERT_GE(rounds.size(), 2u);
+  EXPECT_EQ(static_cast<int>(rounds.size()), planning.planned_rounds());
+  ASSERT_FALSE(rounds.empty());
+  EXPECT_LT(rounds.front().candidates.size(), level_1);  // the budget took some of deeper rounds
   EXPECT_EQ(taken, budget);
   EXPECT_TRUE(planning.stats().budget_reached);
   EXPECT_EQ(planning.rounds_in_progress(), static_cast<int>(rounds.size()));
@@ -950,10 +956,11 @@ bool TouchesLink(const sim::EvalResult& result, const std::string& link) {
 }
 
 // Why the 80 mm sphere has no stable Franka grasp: the open jaws are 80 mm apart, so they
-// graze the ball at its equator and stop the approach there, before the hand's body
-// reaches it, and cannot close further: two jaws alone, whose small patches resist
-// twisting about the line between them little. A ball narrower than the stroke lets the
-// body reach it, the jaws close on its equator, and the grasp is stable.
+// come within the contact threshold of the ball at its equator, and the approach stops
+// at that first contact, before the hand's body reaches the ball; they cannot close
+// further: two jaws alone, whose small patches resist twisting about the line between
+// them little. A ball narrower than the stroke lets the body reach it, the jaws close on
+// its equator, and the grasp is stable.
 TEST(GripperPlanTest, BallsAsWideAsTheStrokeAreHeldByTheJawsAloneNarrowerOnesAlsoByThePalm) {
   const PlannerConfig c = TestConfig(Mode::kGreedy);
   {
