@@ -1,5 +1,6 @@
 # Tests mirror common/: tests/<area>/<unit>_test.cpp.
 add_subdirectory(fixture)
+add_subdirectory(math)
 add_subdirectory(geometry)
 add_subdirectory(objects)
 add_subdirectory(superquadric)

@@ -5,5 +5,5 @@ target_include_directories(pipeline_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests ${
 target_compile_definitions(pipeline_bench PRIVATE DTGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DTGRASP_BINARY_DIR="${PROJECT_BINARY_DIR}")
 target_link_libraries(pipeline_bench PRIVATE dtgrasp::messages dtgrasp::service dtgrasp::planner dtgrasp::objects
-  dtgrasp::sim Eigen3::Eigen)
+  dtgrasp::sim dtgrasp::math Eigen3::Eigen)
 add_dependencies(pipeline_bench dtgrasp-decomposer dtgrasp-candidates dtgrasp-sim-worker dtgrasp-ranker)

@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "math/statistics.h"
 #include "objects/procedural.h"
 #include "planner/planner.h"
 #include "sim/sim.h"
@@ -28,13 +29,9 @@
 namespace dtgrasp::testing {
 namespace {
 
-double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+using math::Median;
 
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n == 0 ? 0.0 : n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 planner::PlannerConfig BenchConfig(double spacing) {
   planner::PlannerConfig c = messages::ToPlannerConfig(messages::DefaultPlanParams());

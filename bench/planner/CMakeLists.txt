@@ -8,7 +8,7 @@ target_link_libraries(planner_bench PRIVATE dtgrasp::planner dtgrasp::sim dtgras
 # and that the plans are bitwise equal.
 add_executable(threads_bench threads_bench.cpp)
 target_link_libraries(threads_bench PRIVATE dtgrasp::planner dtgrasp::sim dtgrasp::superquadric dtgrasp::objects
-                      dtgrasp::hand)
+                      dtgrasp::hand dtgrasp::math)
 
 # descent_bench: L brackets wider than a gripper's stroke, where the root's candidates
 # fail and level 2's find stable grasps (issue 8): each level's best ε over a grid.

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "hand/hand_model.h"
+#include "math/statistics.h"
 #include "objects/procedural.h"
 #include "planner/planner.h"
 #include "sim/sim.h"
@@ -30,6 +31,7 @@
 namespace {
 
 using namespace dtgrasp;
+using math::Median;
 using Clock = std::chrono::steady_clock;
 
 bool SameBits(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
@@ -66,12 +68,6 @@ std::string Difference(const planner::PlanResult& a, const planner::PlanResult& 
   }
   if (a.stats.refinement_simulations != b.stats.refinement_simulations) return "refinement spent differently";
   return "";
-}
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 std::vector<std::string> Split(const std::string& s) {

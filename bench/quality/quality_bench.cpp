@@ -20,11 +20,13 @@
 #include <Eigen/Geometry>
 
 #include "math/rng.h"
+#include "math/statistics.h"
 #include "quality/internal.h"
 #include "quality/quality.h"
 
 namespace {
 
+using dtgrasp::math::Median;
 using dtgrasp::math::Rng;
 using dtgrasp::quality::Contact;
 using dtgrasp::quality::Method;
@@ -109,12 +111,6 @@ struct Case {
   int contacts;
   double mu;
 };
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
-}
 
 double Max(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
 double Min(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end()); }

@@ -7,10 +7,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "math/statistics.h"
 #include "objects/procedural.h"
 
 namespace dtgrasp::reference {
 namespace {
+
+using math::Median;
 
 [[noreturn]] void Fail(const std::filesystem::path& path, int line, const std::string& what) {
   throw std::runtime_error(path.string() + ":" + std::to_string(line) + ": " + what);
@@ -61,13 +64,6 @@ std::vector<double> Ranks(const std::vector<double>& x) {
     i = j + 1;
   }
   return rank;
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 }  // namespace
