@@ -138,6 +138,13 @@ TEST(PlannerTest, LevelKPlansOnlyThatLevelsDecomposition) {
   }
 }
 
+// Evaluations by candidate id.
+std::map<CandidateId, const Evaluation*> ById(const PlanResult& r) {
+  std::map<CandidateId, const Evaluation*> by_id;
+  for (const Evaluation& e : r.evaluations) by_id.emplace(e.candidate.id, &e);
+  return by_id;
+}
+
 // The distance from p to the ray from a along u (unit), computed here on its own.
 double RayDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& u) {
   const double t = std::max(0.0, (p - a).dot(u));
@@ -181,11 +188,7 @@ TEST(PlannerTest, ABudgetTakesTheMostPromisingCandidatesOfTheWholeTree) {
   std::set<CandidateId> ids;
   for (const Evaluation& e : cut.evaluations) ids.insert(e.candidate.id);
   EXPECT_EQ(ids, NearestCentroid(full.evaluations, scene.tree, kBudget));
-  const std::map<CandidateId, const Evaluation*> by_id = [&] {
-    std::map<CandidateId, const Evaluation*> m;
-    for (const Evaluation& e : full.evaluations) m.emplace(e.candidate.id, &e);
-    return m;
-  }();
+  const std::map<CandidateId, const Evaluation*> by_id = ById(full);
   std::set<int> levels;
   for (std::size_t i = 0; i < cut.evaluations.size(); ++i) {
     const Evaluation& e = cut.evaluations[i];
@@ -249,13 +252,6 @@ TEST(PlannerTest, ABudgetEndingWhereGreedyStopsAnywayIsNotReportedAsReached) {
 }
 
 // --- the greedy descent (fixture/planned_scene.h says why the upper levels are moved off) ---
-
-// Evaluations by candidate id.
-std::map<CandidateId, const Evaluation*> ById(const PlanResult& r) {
-  std::map<CandidateId, const Evaluation*> by_id;
-  for (const Evaluation& e : r.evaluations) by_id.emplace(e.candidate.id, &e);
-  return by_id;
-}
 
 TEST(PlannerTest, GreedyDescendsLevelByLevelToTheFirstLevelThatReachesTheThreshold) {
   const Scene& scene = GetScene("cylinder");
