@@ -91,7 +91,14 @@ Dispatcher::Dispatcher(const DispatchConfig& config) : config_(config) { config_
 
 // --- Jobs ---
 
-void Dispatcher::AddRound(const JobId& id, RoundId round, std::uint32_t item_count, Time now) {
+void Dispatcher::AddRound(const JobId& id, RoundId round, std::uint32_t item_count, Time now,
+                          const RoundShape& shape) {
+  if (shape.batch_size > 10000) {
+    math::ThrowOutOfRange("RoundShape", "batch_size", static_cast<double>(shape.batch_size), "[1, 10000] or 0");
+  }
+  if (shape.item_weight < 1 || shape.item_weight > 100000) {
+    math::ThrowOutOfRange("RoundShape", "item_weight", static_cast<double>(shape.item_weight), "[1, 100000]");
+  }
   if (const auto it = jobs_.find(id); it != jobs_.end() && round <= it->second.last) {
     throw std::logic_error("Dispatcher::AddRound(job " + id + ", round " + std::to_string(round) +
                            "): rounds must increase, and its last round is " +
@@ -106,14 +113,15 @@ void Dispatcher::AddRound(const JobId& id, RoundId round, std::uint32_t item_cou
   job.last = round;
   Round& r = job.rounds[round];
   r.item_done.assign(item_count, false);
-  const std::size_t batches = (item_count + config_.batch_size - 1) / config_.batch_size;
+  r.item_weight = shape.item_weight;
+  const std::size_t batch_size = shape.batch_size > 0 ? shape.batch_size : config_.batch_size;
+  const std::size_t batches = (item_count + batch_size - 1) / batch_size;
   r.first_batch = next_batch_;
   next_batch_ += batches;
   r.batches.assign(batches, Batch{});
   for (std::size_t i = 0; i < batches; ++i) {
-    r.batches[i].begin = static_cast<ItemIndex>(i * config_.batch_size);
-    r.batches[i].end =
-        static_cast<ItemIndex>(std::min<std::size_t>((i + 1) * config_.batch_size, item_count));
+    r.batches[i].begin = static_cast<ItemIndex>(i * batch_size);
+    r.batches[i].end = static_cast<ItemIndex>(std::min<std::size_t>((i + 1) * batch_size, item_count));
   }
   r.started = now;
   Forget(job);
@@ -232,7 +240,7 @@ std::vector<Assignment> Dispatcher::Assign(Time now) {
     }
     DTGRASP_DISPATCH_CHECK(!a.items.empty() && batch.state == BatchState::kPending);
     a.epoch = ++batch.epoch;
-    a.deadline = now + config_.Deadline(a.items.size());
+    a.deadline = now + config_.Deadline(a.items.size() * round.item_weight);
 
     if (index >= round.next_fresh) {
       DTGRASP_DISPATCH_CHECK(index == round.next_fresh);

@@ -8,7 +8,7 @@
 //
 // Items and batches. AddRound registers items 0..item_count-1 of a job's round and cuts
 // them into batches of DispatchConfig::batch_size consecutive items (the last may be
-// smaller). A batch keeps its id and its items for the whole round; what changes is who
+// smaller), or of the round's own RoundShape::batch_size. A batch keeps its id and its items for the whole round; what changes is who
 // holds it. A batch is pending (waiting for a worker), outstanding (held by one worker,
 // with a deadline) or done (every one of its items has a result). Results are
 // deterministic and valid whoever computed them: the first result for (job, round, item)
@@ -127,6 +127,18 @@ struct DispatchConfig {
   void Validate() const;
   /// deadline_base + deadline_per_item × items.
   Duration Deadline(std::size_t items) const { return deadline_base + deadline_per_item * items; }
+};
+
+/// How a round is cut into batches, when not as DispatchConfig says: a round of items
+/// that each stand for many simulations (the refinement of a grasp: a local search of up
+/// to tens of simulations, one after the other) is cut finer, so that its few items spread
+/// over the workers, and its deadlines count each item as `item_weight` items.
+struct RoundShape {
+  /// Items per batch, [1, 10000]; 0: DispatchConfig::batch_size.
+  std::size_t batch_size = 0;
+  /// What one item counts for in a batch's deadline (deadline_base + deadline_per_item ×
+  /// items × item_weight), [1, 100000].
+  std::size_t item_weight = 1;
 };
 
 /// One batch handed to one worker: publish it to the worker.
@@ -257,8 +269,8 @@ class Dispatcher {
   /// after the pending batches of the job's earlier open rounds. A new job joins the
   /// round-robin order at its end. A round of 0 items is complete at once. Throws
   /// std::logic_error, changing nothing, when `round` is not greater than the job's last
-  /// round.
-  void AddRound(const JobId& job, RoundId round, std::uint32_t item_count, Time now);
+  /// round, and std::invalid_argument for a shape out of its ranges.
+  void AddRound(const JobId& job, RoundId round, std::uint32_t item_count, Time now, const RoundShape& shape = {});
 
   /// Drops the job's pending and outstanding work and forgets it: its workers have their
   /// credit back, and late results for it are kUnknownJob. Returns false (and does
@@ -345,6 +357,7 @@ class Dispatcher {
     std::size_t batches_outstanding = 0;
     std::set<std::size_t> returned;  ///< pending batches taken back, by index
     std::size_t next_fresh = 0;      ///< batches from here on were never assigned
+    std::size_t item_weight = 1;     ///< RoundShape::item_weight
     Time started;
     bool complete() const { return items_done == item_done.size(); }
   };

@@ -117,6 +117,49 @@ std::vector<Assignment> Drain(Dispatcher& d, Ledger& ledger, Time& now) {
   }
 }
 
+// A round of heavy items (refinements: tens of simulations each) is cut into batches of
+// its own size and given deadlines that count each item as its weight; the next round
+// of the same job is cut as the config says again.
+TEST(DispatcherTest, ARoundsShapeSetsItsBatchSizeAndItsDeadlinesWeight) {
+  DispatchConfig config;
+  config.batch_size = 16;
+  config.deadline_base = 2s;
+  config.deadline_per_item = 100ms;
+  config.worker_timeout = 100s;  // slow, not lost
+  config.max_batches_per_worker = 100;
+  Dispatcher d(config);
+  Ledger ledger;
+  const Time t0 = At(1s);
+  d.WorkerStatus("a", 100, t0);
+  d.WorkerStatus("b", 100, t0);
+  d.AddRound("job", 1, 3, t0, RoundShape{1, 40});
+  std::vector<Assignment> as = d.Assign(t0);
+  ASSERT_EQ(as.size(), 3u);
+  for (std::size_t i = 0; i < as.size(); ++i) {
+    EXPECT_EQ(as[i].items, std::vector<ItemIndex>{static_cast<ItemIndex>(i)});
+    EXPECT_EQ(as[i].deadline, t0 + 2s + 40 * 100ms);  // 1 item weighing 40
+  }
+  EXPECT_EQ(WorkersOf(as), (std::vector<WorkerId>{"a", "b", "a"}));  // spread over the workers
+  // Its deadlines pass as weighed: not at 5.9 s, at 6 s.
+  EXPECT_TRUE(d.Expire(t0 + 5900ms).empty());
+  EXPECT_EQ(d.Expire(t0 + 6s).size(), 3u);
+  Time now = t0 + 6s;
+  Drain(d, ledger, now);
+  EXPECT_EQ(ledger.Completions("job", 1), 1);
+
+  d.AddRound("job", 2, 20, now);
+  as = d.Assign(now);
+  ASSERT_EQ(as.size(), 2u);
+  EXPECT_EQ(as[0].items, Range(0, 16));
+  EXPECT_EQ(as[0].deadline, now + 2s + 16 * 100ms);
+  EXPECT_EQ(as[1].items, Range(16, 20));
+
+  DTGRASP_EXPECT_THROWS_MESSAGE(d.AddRound("job", 3, 1, now, RoundShape{10001, 1}), std::invalid_argument,
+                                "RoundShape.batch_size = 10001 is out of range");
+  DTGRASP_EXPECT_THROWS_MESSAGE(d.AddRound("job", 3, 1, now, RoundShape{1, 0}), std::invalid_argument,
+                                "RoundShape.item_weight = 0 is out of range [1, 100000]");
+}
+
 TEST(DispatcherTest, OneWorkerGetsEveryItemOnceInBatches) {
   DispatchConfig config;
   config.max_batches_per_worker = 100;
