@@ -1,6 +1,7 @@
 #include "pipeline/collector.h"
 
 #include <algorithm>
+#include <iterator>
 #include <stdexcept>
 
 namespace dtgrasp::pipeline {
@@ -16,6 +17,8 @@ void Collector::Reset(const std::string& id) {
   if (it == jobs_.end()) return;
   it->second.results.clear();
   it->second.per_round.clear();
+  it->second.refinements.clear();
+  it->second.refinement_simulations = 0;
   it->second.stable = 0;
   it->second.best_epsilon = 0.0;
   it->second.report.reset();
@@ -40,6 +43,18 @@ std::size_t Collector::OnResults(const std::string& id, int round, const std::ve
   return added;
 }
 
+std::size_t Collector::OnRefinements(const std::string& id, const std::vector<RefineResult>& refinements) {
+  const auto it = jobs_.find(id);
+  if (it == jobs_.end()) return 0;
+  std::size_t added = 0;
+  for (const RefineResult& r : refinements) {
+    if (!it->second.refinements.emplace(r.grasp, r.refinement).second) continue;
+    it->second.refinement_simulations += r.refinement.simulations;
+    ++added;
+  }
+  return added;
+}
+
 void Collector::OnReport(const PlanRounds& report) {
   const auto it = jobs_.find(report.job_id);
   if (it == jobs_.end()) return;
@@ -54,6 +69,11 @@ std::size_t Collector::Missing(const Job& job) {
     const std::size_t due = job.report->rounds[r].simulated;
     if (in < due) missing += due - in;
   }
+  if (job.report->complete) {  // the tasks' refinements: grasps 0 .. refine_tasks - 1
+    const auto in = static_cast<std::size_t>(
+        std::distance(job.refinements.begin(), job.refinements.lower_bound(job.report->refine_tasks)));
+    missing += job.report->refine_tasks - in;
+  }
   return missing;
 }
 
@@ -65,6 +85,8 @@ std::optional<CollectedProgress> Collector::Progress(const std::string& id) cons
   p.results = job.results.size();
   p.stable = job.stable;
   p.best_epsilon = job.best_epsilon;
+  p.refined = job.refinements.size();
+  p.refinement_simulations = job.refinement_simulations;
   p.missing = Missing(job);
   p.ready = job.report && job.report->complete && p.missing == 0;
   return p;
@@ -86,7 +108,27 @@ planner::PlanResult Collector::Finish(const std::string& id) const {
   planner::PlanStats stats = planner::SumRounds(report.rounds);
   stats.greedy_stopped = report.greedy_stopped;
   stats.budget_reached = report.budget_reached;
-  return planner::RankAndCluster(std::move(evaluations), std::move(stats), job.config);
+  planner::PlanResult ranked = planner::RankAndCluster(std::move(evaluations), std::move(stats), job.config);
+  if (job.config.refine.top == 0) return ranked;
+  const std::vector<planner::RefineTask> tasks = planner::RefineTasks(ranked, job.config);
+  if (tasks.size() != report.refine_tasks) {
+    throw std::runtime_error("the candidates service refined " + std::to_string(report.refine_tasks) +
+                             " grasps, the ranker's ranking has " + std::to_string(tasks.size()) + " to refine");
+  }
+  std::vector<planner::Refinement> refined;
+  refined.reserve(tasks.size());
+  for (const planner::RefineTask& t : tasks) {
+    const auto r = job.refinements.find(t.grasp);
+    if (r == job.refinements.end()) throw std::logic_error("Collector::Finish: the refinement of a grasp is missing");
+    if (r->second.candidate.id != t.candidate.id) {
+      throw std::runtime_error("the refinement of grasp " + std::to_string(t.grasp) + " is of candidate " +
+                               r->second.candidate.id.ToString() + ", the ranker's grasp is " +
+                               t.candidate.id.ToString());
+    }
+    refined.push_back(r->second);
+  }
+  planner::MergeRefinements(ranked, tasks, refined, job.config);
+  return ranked;
 }
 
 }  // namespace dtgrasp::pipeline

@@ -3,7 +3,11 @@
 // candidate) — a duplicate is harmless, nothing is counted twice — and, once the
 // candidates service reports the plan complete and every simulated candidate's result is
 // in, runs the planner's final stages (planner::SumRounds, planner::RankAndCluster) on
-// them in planning order: the same ranked grasps as planner::Plan.
+// them in planning order: the same ranked grasps as planner::Plan. With refinement
+// (PlannerConfig::refine) it also collects the refinements by grasp, and once the report
+// is complete and every refinement the report counts is in, makes the refinement tasks of
+// its ranking itself (planner::RefineTasks: the candidates service's, from the same
+// ranking) and merges them (planner::MergeRefinements), as Plan does.
 //
 // Not thread-safe: one thread owns a Collector.
 
@@ -24,8 +28,12 @@ struct CollectedProgress {
   std::size_t results = 0;   ///< distinct results in
   std::size_t stable = 0;    ///< of them force closure with ε >= threshold
   double best_epsilon = 0.0;
-  /// Results still due for the rounds the last report lists as completed (0 once they
-  /// are in): results lost on the way, when they stay due long after the report.
+  /// Refinements in, and the simulations they spent.
+  std::size_t refined = 0;
+  std::size_t refinement_simulations = 0;
+  /// Results still due for the rounds the last report lists as completed, and, once it
+  /// is complete, refinements still due for its refine_tasks (0 once they are in):
+  /// results lost on the way, when they stay due long after the report.
   std::size_t missing = 0;
   bool ready = false;  ///< Finish may be called
 };
@@ -43,6 +51,9 @@ class Collector {
   /// Adds results of round `round` (1-based); returns how many were new. Results for an
   /// unknown job are dropped (0).
   std::size_t OnResults(const std::string& job, int round, const std::vector<planner::Evaluation>& results);
+  /// Adds refinements (a batch of the refinement round); returns how many were new (by
+  /// grasp: a duplicate is dropped). Refinements for an unknown job are dropped (0).
+  std::size_t OnRefinements(const std::string& job, const std::vector<RefineResult>& refinements);
   /// The candidates service's latest report for the job (replaces the previous one).
   void OnReport(const PlanRounds& report);
 
@@ -50,9 +61,11 @@ class Collector {
   std::optional<CollectedProgress> Progress(const std::string& job) const;
 
   /// The plan: evaluations of the reported rounds in planning order (round, then
-  /// candidate id), the statistics summed from the report's rounds, ranked and clustered
-  /// (no volumes: planner::AddVolumes). Throws std::logic_error unless
-  /// Progress(job)->ready.
+  /// candidate id), the statistics summed from the report's rounds, ranked and clustered,
+  /// the refinements merged (no volumes: planner::AddVolumes). Throws std::logic_error
+  /// unless Progress(job)->ready; std::runtime_error when the refinements do not fit the
+  /// ranking (another count of tasks than the report's, a refinement of another
+  /// candidate than its task's): the services disagree.
   planner::PlanResult Finish(const std::string& job) const;
 
  private:
@@ -60,6 +73,8 @@ class Collector {
     planner::PlannerConfig config;
     std::map<std::pair<int, planner::CandidateId>, planner::Evaluation> results;
     std::vector<std::size_t> per_round;  // results in, by round - 1
+    std::map<std::size_t, planner::Refinement> refinements;  // by grasp
+    std::size_t refinement_simulations = 0;
     std::size_t stable = 0;              // of the results, force closure with ε >= threshold
     double best_epsilon = 0.0;           // over the force-closure results
     std::optional<PlanRounds> report;

@@ -1,5 +1,6 @@
 #include "pipeline/coordinator.h"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <utility>
@@ -14,7 +15,8 @@ void Coordinator::StartJob(const std::string& id, superquadric::DecompositionTre
   auto job = std::make_unique<Job>();
   job->tree = std::move(tree);
   job->config = std::move(config);
-  job->planning = std::make_unique<planner::Planning>(job->tree, job->config, settings);
+  job->rounds_config = planner::RoundsConfig(job->config);
+  job->planning = std::make_unique<planner::Planning>(job->tree, job->rounds_config, settings);
   const std::string failed = Advance(id, *job, now);
   if (!failed.empty()) {
     dispatcher_.CancelJob(id);
@@ -48,7 +50,10 @@ std::string Coordinator::Advance(const std::string& id, Job& job, dispatch::Time
       job.rounds.erase(job.rounds.begin());
       job.since = now;
     }
-    if (job.planning->done()) return "";
+    if (job.planning->done()) {
+      if (job.config.refine.top > 0 && !job.refining) StartRefining(id, job, now);
+      return "";
+    }
     if (!job.rounds.empty() && !job.planning->takes_ahead()) return "";  // greedy: its results decide
     std::optional<planner::Round> next;
     try {
@@ -70,10 +75,42 @@ std::string Coordinator::Advance(const std::string& id, Job& job, dispatch::Time
   }
 }
 
+void Coordinator::StartRefining(const std::string& id, Job& job, dispatch::Time now) {
+  Refining& refining = job.refining.emplace();
+  // The ranking the ranker and Plan make of the same evaluations (no volumes: the tasks
+  // do not depend on them).
+  const planner::PlanResult ranked = planner::RankAndCluster(job.planning->evaluations(), job.planning->stats(), job.config);
+  refining.tasks = planner::RefineTasks(ranked, job.config);
+  if (refining.tasks.empty()) return;
+  refining.round = static_cast<dispatch::RoundId>(job.planning->planned_rounds() + 1);
+  refining.results.assign(refining.tasks.size(), std::nullopt);
+  refining.sent.assign(refining.tasks.size(), false);
+  std::size_t weight = 1;
+  for (const planner::RefineTask& t : refining.tasks) weight = std::max(weight, t.budget);
+  dispatcher_.AddRound(id, refining.round, static_cast<std::uint32_t>(refining.tasks.size()), now,
+                       dispatch::RoundShape{1, std::min<std::size_t>(weight, 100000)});
+}
+
 std::vector<WorkBatch> Coordinator::Assign(dispatch::Time now) {
   std::vector<WorkBatch> out;
   for (dispatch::Assignment& a : dispatcher_.Assign(now)) {
-    Round& r = jobs_.at(a.job)->rounds.at(a.round);
+    Job& job = *jobs_.at(a.job);
+    if (job.refining && a.round == job.refining->round) {
+      Refining& refining = *job.refining;
+      WorkBatch batch;
+      batch.level = 0;
+      for (dispatch::ItemIndex i : a.items) {
+        batch.refinements.push_back(refining.tasks.at(i));
+        if (!refining.sent[i]) {
+          refining.sent[i] = true;
+          ++refining.dispatched;
+        }
+      }
+      batch.assignment = std::move(a);
+      out.push_back(std::move(batch));
+      continue;
+    }
+    Round& r = job.rounds.at(a.round);
     WorkBatch batch;
     batch.level = r.round.level.level;
     batch.candidates.reserve(a.items.size());
@@ -134,14 +171,73 @@ ResultsOutcome Coordinator::OnResults(const dispatch::WorkerId& worker, const st
   }
   if (out.new_results > 0 && r.complete()) {  // `r` may be gone after Advance
     const std::size_t before = job.planning->stats().levels.size();
+    const bool had_refining = job.refining.has_value();
     out.failed = Advance(id, job, now);
     if (!out.failed.empty()) {
       CancelJob(id);
       return out;
     }
     out.rounds_completed = job.planning->stats().levels.size() - before;
-    out.job_complete = job.planning->done();
+    out.refine_tasks = job.refining && job.planning->done() && !had_refining ? job.refining->tasks.size() : 0;
+    out.job_complete = job.complete();
   }
+  return out;
+}
+
+ResultsOutcome Coordinator::OnRefinements(const dispatch::WorkerId& worker, const std::string& id,
+                                          dispatch::RoundId round, dispatch::BatchId batch, dispatch::Epoch epoch,
+                                          const std::vector<RefineResult>& refinements, dispatch::Time now) {
+  ResultsOutcome out;
+  const auto reject = [&](const std::string& problem) {
+    ++out.rejected;
+    if (out.problem.empty()) out.problem = problem;
+  };
+  const auto it = jobs_.find(id);
+  if (it == jobs_.end() || !it->second->refining || it->second->refining->tasks.empty() ||
+      it->second->refining->round != round) {
+    for (std::size_t i = 0; i < refinements.size(); ++i) {
+      reject(it == jobs_.end() ? "unknown job " + id
+                               : "job " + id + ": round " + std::to_string(round) + " is not its refinement round");
+    }
+    return out;
+  }
+  Job& job = *it->second;
+  Refining& refining = *job.refining;
+  const std::string where = "job " + id + " refinement round " + std::to_string(round);
+  for (const RefineResult& r : refinements) {
+    if (r.grasp >= refining.tasks.size()) {
+      reject(where + " has no grasp " + std::to_string(r.grasp));
+      continue;
+    }
+    const planner::RefineTask& task = refining.tasks[r.grasp];
+    if (r.refinement.candidate.id != task.candidate.id) {
+      reject(where + ": grasp " + std::to_string(r.grasp) + " is candidate " + task.candidate.id.ToString() + ", not " +
+             r.refinement.candidate.id.ToString());
+      continue;
+    }
+    if (r.refinement.simulations > task.budget) {
+      reject(where + ": grasp " + std::to_string(r.grasp) + " spent " + std::to_string(r.refinement.simulations) +
+             " simulations of a budget of " + std::to_string(task.budget));
+      continue;
+    }
+    const dispatch::ResultOutcome o = dispatcher_.OnResult(worker, id, round, batch, epoch,
+                                                           static_cast<dispatch::ItemIndex>(r.grasp), now);
+    switch (o.status) {
+      case dispatch::ResultStatus::kNew:
+        ++out.new_results;
+        refining.results[r.grasp] = r.refinement;
+        ++refining.done;
+        break;
+      case dispatch::ResultStatus::kDuplicate:
+        ++out.duplicates;
+        break;
+      default:
+        reject(where + " batch " + std::to_string(batch) + ": " + dispatch::ToString(o.status) + " for grasp " +
+               std::to_string(r.grasp));
+        break;
+    }
+  }
+  out.job_complete = out.new_results > 0 && job.complete();
   return out;
 }
 
@@ -154,7 +250,7 @@ std::optional<PlanRounds> Coordinator::Report(const std::string& id) const {
   const planner::PlanStats& stats = job.planning->stats();
   r.rounds = stats.levels;
   r.planned_rounds = job.planning->planned_rounds();
-  r.complete = job.planning->done();
+  r.complete = job.complete();
   r.greedy_stopped = stats.greedy_stopped;
   r.budget_reached = stats.budget_reached;
   for (const auto& [round_id, round] : job.rounds) {
@@ -167,6 +263,11 @@ std::optional<PlanRounds> Coordinator::Report(const std::string& id) const {
     r.current.generated = round.results.size();
     r.current.dispatched = round.dispatched;
     r.current.done = round.done;
+  }
+  if (job.refining) {
+    r.refine_tasks = job.refining->tasks.size();
+    r.refine_dispatched = job.refining->dispatched;
+    r.refine_done = job.refining->done;
   }
   return r;
 }

@@ -17,6 +17,17 @@
 // whatever the workers did and in whichever order results came. A round with no
 // candidates has its results in at once.
 //
+// Refinement (PlannerConfig::refine.top > 0): the Planning runs with
+// planner::RoundsConfig (the rounds' share of the budget). Once its last round is
+// complete, the job's evaluations are ranked (planner::RankAndCluster, as the ranker and
+// Plan do) and planner::RefineTasks made of them: one more dispatcher round, numbered
+// planned_rounds + 1, of one item a task, one item a batch (a task is a local search of
+// up to per_grasp simulations, one after the other: it cannot be split, and one batch
+// each spreads the tasks over the workers), whose deadline counts each item as its
+// budget. A worker runs a task with planner::RunRefineTask; the job is complete when
+// every task has its refinement. The ranker makes the same tasks from the same ranking
+// and merges the refinements (planner::MergeRefinements): Plan's result again.
+//
 // Not thread-safe: one thread (the service's DDS loop) owns a Coordinator.
 
 #include <cstddef>
@@ -42,6 +53,13 @@ struct RoundProgress {
   std::size_t done = 0;        ///< of them with a result
 };
 
+/// A refinement as a worker reports it: the task's grasp (planner::RefineTask::grasp,
+/// the task's item in the refinement round) and what planner::RunRefineTask gave.
+struct RefineResult {
+  std::size_t grasp = 0;
+  planner::Refinement refinement;
+};
+
 /// Where a job's plan stands: what the candidates service publishes (topic
 /// rt/dtgrasp/rounds) for the ranker and the monitors after each change.
 struct PlanRounds {
@@ -49,7 +67,9 @@ struct PlanRounds {
   /// Counters of every completed round, in planning order (planner::LevelStats).
   std::vector<planner::LevelStats> rounds;
   int planned_rounds = 0;  ///< rounds at most
-  bool complete = false;   ///< no round follows: the ranker may rank once it has every result
+  /// No work follows (no round, no refinement): the ranker may rank once it has every
+  /// result and, with refine_tasks, every refinement.
+  bool complete = false;
   bool greedy_stopped = false;
   bool budget_reached = false;
   /// The earliest round in progress (the next to complete; round 0 when none is).
@@ -58,14 +78,22 @@ struct PlanRounds {
   /// dispatched before it completes): the candidates generated so far are those of
   /// `rounds`, current.generated and this.
   std::size_t generated_ahead = 0;
+  /// Refinement (PlannerConfig::refine): the tasks made once the last round completed
+  /// (0 before, and when there is nothing to refine), of them handed to a worker at
+  /// least once, and done.
+  std::size_t refine_tasks = 0;
+  std::size_t refine_dispatched = 0;
+  std::size_t refine_done = 0;
   std::int64_t stamp_us = 0;  ///< set by the publisher
 };
 
-/// A batch to publish to one worker: the assignment and its candidates (items in order).
+/// A batch to publish to one worker: the assignment and its candidates (items in order),
+/// or, for the refinement round, its refinement tasks (level 0).
 struct WorkBatch {
   dispatch::Assignment assignment;
   int level = 1;
   std::vector<planner::Candidate> candidates;
+  std::vector<planner::RefineTask> refinements;
 };
 
 /// What one batch of results did.
@@ -81,7 +109,10 @@ struct ResultsOutcome {
   /// but waits for an earlier round; more than 1 when an earlier round's last results
   /// let waiting rounds complete too. In greedy mode the next round is queued then.
   std::size_t rounds_completed = 0;
-  bool job_complete = false;  ///< the job's last round completed: Report(job).complete
+  /// Refinement tasks queued by these results (their last round completed): the
+  /// refinement round began. 0 otherwise.
+  std::size_t refine_tasks = 0;
+  bool job_complete = false;  ///< the job's work is all done: Report(job).complete
   /// The next round could not be made (planner::CandidateLimitError): the job failed with
   /// this message and is forgotten.
   std::string failed;
@@ -127,6 +158,14 @@ class Coordinator {
                            dispatch::BatchId batch, dispatch::Epoch epoch,
                            const std::vector<planner::Evaluation>& results, dispatch::Time now);
 
+  /// Refinements of one batch of the job's refinement round (network input: never throws
+  /// for bad values). Each is matched to its task by `grasp`, and refused unless its
+  /// candidate has the task's candidate id and it spent at most the task's budget. The
+  /// last one completes the job.
+  ResultsOutcome OnRefinements(const dispatch::WorkerId& worker, const std::string& job, dispatch::RoundId round,
+                               dispatch::BatchId batch, dispatch::Epoch epoch,
+                               const std::vector<RefineResult>& refinements, dispatch::Time now);
+
   /// The job's report, or nullopt for an unknown job.
   std::optional<PlanRounds> Report(const std::string& job) const;
 
@@ -142,10 +181,24 @@ class Coordinator {
     std::size_t done = 0;
     bool complete() const { return done == results.size(); }
   };
+  struct Refining {
+    dispatch::RoundId round = 0;
+    std::vector<planner::RefineTask> tasks;
+    std::vector<std::optional<planner::Refinement>> results;
+    std::vector<bool> sent;
+    std::size_t dispatched = 0;
+    std::size_t done = 0;
+  };
   struct Job {
     superquadric::DecompositionTree tree;
     planner::PlannerConfig config;
-    std::unique_ptr<planner::Planning> planning;  // refers to tree and config: Job never moves
+    planner::PlannerConfig rounds_config;         // planner::RoundsConfig(config)
+    std::unique_ptr<planner::Planning> planning;  // refers to tree and rounds_config: Job never moves
+    /// Set once the last round is complete, when config.refine.top > 0.
+    std::optional<Refining> refining;
+    bool complete() const {
+      return planning->done() && (config.refine.top == 0 || (refining && refining->done == refining->tasks.size()));
+    }
     std::map<dispatch::RoundId, Round> rounds;    // in progress, in planning order
     /// When the earliest round in progress began to count: when it was queued or, if later,
     /// when the round before it completed (so the rounds' seconds add up to the job's).
@@ -153,8 +206,11 @@ class Coordinator {
   };
   /// Completes, in planning order, the rounds with every result in, and queues the
   /// rounds that may be queued now (greedy: the next one when none is in progress;
-  /// otherwise all); returns a failure message when a round cannot be made.
+  /// otherwise all), then, once the last round is complete, the refinement round; returns
+  /// a failure message when a round cannot be made.
   std::string Advance(const std::string& id, Job& job, dispatch::Time now);
+  /// Ranks the job's evaluations, makes its refinement tasks and queues them.
+  void StartRefining(const std::string& id, Job& job, dispatch::Time now);
 
   dispatch::Dispatcher dispatcher_;
   std::map<std::string, std::unique_ptr<Job>> jobs_;

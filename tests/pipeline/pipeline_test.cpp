@@ -14,6 +14,7 @@
 #include <random>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fixture/fixture.h"
@@ -33,12 +34,14 @@ using fixture::WithUpperLevelsMovedOff;
 
 const Scene& GetScene(const std::string& name) { return fixture::GetPlannedScene(name); }
 
-planner::PlannerConfig Config(planner::Mode mode, std::size_t budget = 0) {
+planner::PlannerConfig Config(planner::Mode mode, std::size_t budget = 0, int refine = 0) {
   planner::PlannerConfig c;
   c.mode = mode;
   c.threads = 1;
   c.top = 5;
   c.max_simulations = budget;
+  c.refine.top = refine;
+  c.refine.per_grasp = 12;
   return c;
 }
 
@@ -53,6 +56,22 @@ void ExpectSameGrasps(const planner::PlanResult& a, const planner::PlanResult& b
   EXPECT_EQ(a.stats.best_epsilon, b.stats.best_epsilon);
   EXPECT_EQ(a.stats.greedy_stopped, b.stats.greedy_stopped);
   EXPECT_EQ(a.stats.budget_reached, b.stats.budget_reached);
+  EXPECT_EQ(a.stats.refined, b.stats.refined);
+  EXPECT_EQ(a.stats.refined_improved, b.stats.refined_improved);
+  EXPECT_EQ(a.stats.refinement_simulations, b.stats.refinement_simulations);
+  for (std::size_t i = 0; i < std::min(a.grasps.size(), b.grasps.size()); ++i) {
+    EXPECT_EQ(a.grasps[i].candidate.refined, b.grasps[i].candidate.refined) << "grasp " << i;
+  }
+}
+
+// What a worker sends back for a batch of the refinement round.
+std::vector<RefineResult> Refine(const Scene& scene, const planner::PlannerConfig& config, sim::SimData& data,
+                                 const WorkBatch& batch) {
+  std::vector<RefineResult> results;
+  for (const planner::RefineTask& t : batch.refinements) {
+    results.push_back({t.grasp, planner::RunRefineTask(*scene.model, data, t, config)});
+  }
+  return results;
 }
 
 // What a worker sends back for a batch.
@@ -88,6 +107,7 @@ struct Faults {
   int stall_steps = 0;
   int late_join_at = -1;    // step at which w3 starts
   double duplicate = 0.0;   // probability that a batch's results are delivered twice
+  bool kill_on_refinement = false;  // the first worker handed a refinement dies holding it
 };
 
 struct Distributed {
@@ -96,6 +116,8 @@ struct Distributed {
   std::size_t duplicates = 0;  // results it had already
   std::size_t workers_lost = 0;      // Expire's kWorkerLost events
   std::size_t deadlines_passed = 0;  // Expire's kDeadlinePassed events
+  std::size_t refinements = 0;       // refinements the coordinator counted
+  std::size_t refinements_lost = 0;  // refinement batches lost with a killed worker
 };
 
 // Runs the jobs through Coordinator, simulated workers and Collector; returns each job's
@@ -124,6 +146,7 @@ Distributed RunDistributed(const std::vector<JobUnderTest>& jobs, int workers,
 
   Distributed distributed;
   std::map<std::string, planner::PlanResult>& out = distributed.plans;
+  bool kill_on_refinement = faults.kill_on_refinement;
   for (int step = 0; out.size() < jobs.size(); ++step) {
     if (step > 100000) {
       ADD_FAILURE() << "the jobs did not finish";
@@ -142,7 +165,13 @@ Distributed RunDistributed(const std::vector<JobUnderTest>& jobs, int workers,
     }
     for (WorkBatch& b : coordinator.Assign(now)) {
       for (Worker& w : pool) {
-        if (w.id == b.assignment.worker && w.alive) w.held.push_back(std::move(b));
+        if (w.id != b.assignment.worker || !w.alive) continue;
+        if (!b.refinements.empty() && std::exchange(kill_on_refinement, false)) {
+          w.alive = false;  // kill -9 with a refinement in hand
+          ++distributed.refinements_lost;
+          continue;
+        }
+        w.held.push_back(std::move(b));
       }
     }
     for (Worker& w : pool) {
@@ -154,14 +183,20 @@ Distributed RunDistributed(const std::vector<JobUnderTest>& jobs, int workers,
         w.data = std::make_unique<sim::SimData>(*job.scene->model);
       }
       const std::vector<planner::Evaluation> results = Simulate(*job.scene, job.config, *w.data, b);
+      const std::vector<RefineResult> refinements = Refine(*job.scene, job.config, *w.data, b);
       const int copies = std::bernoulli_distribution(faults.duplicate)(rng) ? 2 : 1;
       for (int k = 0; k < copies; ++k) {
         const dispatch::Assignment& a = b.assignment;
-        const ResultsOutcome r = coordinator.OnResults(w.id, a.job, a.round, a.batch, a.epoch, results, now);
+        const ResultsOutcome r =
+            b.refinements.empty()
+                ? coordinator.OnResults(w.id, a.job, a.round, a.batch, a.epoch, results, now)
+                : coordinator.OnRefinements(w.id, a.job, a.round, a.batch, a.epoch, refinements, now);
         EXPECT_TRUE(r.failed.empty()) << r.failed;
         distributed.rejected += r.rejected;
         distributed.duplicates += r.duplicates;
+        distributed.refinements += b.refinements.empty() ? 0 : r.new_results;
         collector.OnResults(a.job, static_cast<int>(a.round), results);
+        collector.OnRefinements(a.job, refinements);
         if (const auto report = coordinator.Report(a.job)) collector.OnReport(*report);
       }
     }
@@ -203,6 +238,11 @@ TEST(PipelineTest, WorkersLostStalledDuplicatedAndLateGiveExactlyPlansResultForT
       {"mug-budget", &mug, mug.tree, Config(planner::Mode::kFull, 300)},
       // so small that the budget takes nothing of some levels: rounds of no candidates
       {"mug-small-budget", &mug, mug.tree, Config(planner::Mode::kFull, 20)},
+      // refinement: a round of its own after the last, and its share of the budget
+      {"mug-refine", &mug, mug.tree, Config(planner::Mode::kFull, 0, 3)},
+      {"cylinder-greedy-refine", &cylinder, WithUpperLevelsMovedOff(cylinder.tree, 3),
+       Config(planner::Mode::kGreedy, 0, 2)},
+      {"mug-budget-refine", &mug, mug.tree, Config(planner::Mode::kFull, 200, 4)},
   };
   Faults faults;
   faults.kill_at = 5;
@@ -230,6 +270,35 @@ TEST(PipelineTest, WorkersLostStalledDuplicatedAndLateGiveExactlyPlansResultForT
   EXPECT_EQ(small.levels.size(), static_cast<std::size_t>(mug.tree.levels()));
   EXPECT_TRUE(std::any_of(small.levels.begin(), small.levels.end(),
                           [](const planner::LevelStats& l) { return l.simulated == 0; }));
+  // Refinement ran distributed: 3 + 2 + 4 tasks.
+  EXPECT_EQ(d.refinements, 9u);
+  EXPECT_EQ(out.at("mug-refine").stats.refined, 3u);
+  EXPECT_GT(out.at("mug-refine").stats.refined_improved, 0u);
+  const planner::PlanStats& budget = out.at("mug-budget-refine").stats;
+  EXPECT_EQ(budget.refined, 4u);
+  EXPECT_LE(budget.simulated + budget.refinement_simulations, 200u);
+  EXPECT_GT(budget.refinement_simulations, 0u);
+}
+
+// The worker handed the first refinement dies with it: the batch's deadline gives it to
+// another worker, duplicates are dropped, and the plan is still Plan's.
+TEST(PipelineTest, ARefinementLostWithItsWorkerIsRefinedElsewhereAndThePlanIsPlans) {
+  const Scene& mug = GetScene("mug");
+  const JobUnderTest job{"mug-refine", &mug, mug.tree, Config(planner::Mode::kLevel, 0, 5)};
+  JobUnderTest level = job;
+  level.config.level = 2;
+  Faults faults;
+  faults.kill_on_refinement = true;
+  faults.duplicate = 0.5;
+  const Distributed d = RunDistributed({level}, 2, faults, 7);
+  EXPECT_EQ(d.refinements_lost, 1u);
+  EXPECT_EQ(d.refinements, 5u);
+  ASSERT_EQ(d.plans.count(level.id), 1u);
+  const planner::PlanResult plan = planner::Plan(*mug.model, mug.tree, level.config);
+  EXPECT_EQ(plan.stats.refined, 5u);
+  EXPECT_TRUE(std::any_of(plan.grasps.begin(), plan.grasps.end(),
+                          [](const planner::Grasp& g) { return g.candidate.refined; }));
+  ExpectSameGrasps(plan, d.plans.at(level.id));
 }
 
 // Full mode queues every round at the start. The results come back last round first;
@@ -354,15 +423,94 @@ TEST(PipelineTest, ResultsForUnknownJobsRoundsAndCandidatesAreRejectedNotCounted
   EXPECT_EQ(coordinator.Report("s")->current.done, 1u);
 }
 
+// The refinement round comes after the last round, one task a batch; a refinement of
+// no task, of another candidate or over its task's budget is refused, and only the
+// last task's refinement completes the job.
+TEST(PipelineTest, RefinementsOfNoTaskAnotherCandidateOrOverBudgetAreRejected) {
+  const Scene& sphere = GetScene("sphere");
+  const planner::PlannerConfig config = Config(planner::Mode::kLevel, 0, 2);
+  planner::PlannerConfig level = config;
+  level.level = 1;
+  Coordinator coordinator;
+  dispatch::Time now{};
+  coordinator.StartJob("s", sphere.tree, level, sphere.model->hand().settings(), now);
+  coordinator.WorkerStatus("w", 4, now);
+  sim::SimData data(*sphere.model);
+  ResultsOutcome r;
+  for (const WorkBatch& b : coordinator.Assign(now)) {
+    ASSERT_TRUE(b.refinements.empty());
+    r = coordinator.OnResults("w", "s", b.assignment.round, b.assignment.batch, b.assignment.epoch,
+                              Simulate(sphere, level, data, b), now);
+  }
+  EXPECT_EQ(r.rounds_completed, 1u);
+  EXPECT_EQ(r.refine_tasks, 2u);
+  EXPECT_FALSE(r.job_complete);
+  PlanRounds report = *coordinator.Report("s");
+  EXPECT_FALSE(report.complete);
+  EXPECT_EQ(report.refine_tasks, 2u);
+  EXPECT_EQ(report.refine_done, 0u);
+  const std::vector<WorkBatch> batches = coordinator.Assign(now);
+  ASSERT_EQ(batches.size(), 2u);  // one task a batch
+  EXPECT_EQ(coordinator.Report("s")->refine_dispatched, 2u);
+  const WorkBatch& b = batches[0];
+  ASSERT_EQ(b.refinements.size(), 1u);
+  EXPECT_TRUE(b.candidates.empty());
+  EXPECT_EQ(b.level, 0);
+  EXPECT_EQ(b.assignment.round, static_cast<dispatch::RoundId>(report.planned_rounds + 1));
+  const dispatch::Assignment& a = b.assignment;
+  const std::vector<RefineResult> good = Refine(sphere, level, data, b);
+  ASSERT_EQ(good.size(), 1u);
+  EXPECT_LE(good[0].refinement.simulations, b.refinements[0].budget);
+
+  RefineResult bad = good[0];
+  bad.grasp = 7;
+  r = coordinator.OnRefinements("w", "s", a.round, a.batch, a.epoch, {bad}, now);
+  EXPECT_EQ(r.rejected, 1u);
+  EXPECT_NE(r.problem.find("has no grasp 7"), std::string::npos) << r.problem;
+  bad = good[0];
+  bad.refinement.candidate.id.point += 1;
+  r = coordinator.OnRefinements("w", "s", a.round, a.batch, a.epoch, {bad}, now);
+  EXPECT_EQ(r.rejected, 1u);
+  EXPECT_NE(r.problem.find("is candidate"), std::string::npos) << r.problem;
+  bad = good[0];
+  bad.refinement.simulations = b.refinements[0].budget + 1;
+  r = coordinator.OnRefinements("w", "s", a.round, a.batch, a.epoch, {bad}, now);
+  EXPECT_EQ(r.rejected, 1u);
+  EXPECT_NE(r.problem.find("simulations of a budget of"), std::string::npos) << r.problem;
+  r = coordinator.OnRefinements("w", "s", a.round - 1, a.batch, a.epoch, good, now);
+  EXPECT_EQ(r.rejected, 1u);
+  EXPECT_NE(r.problem.find("is not its refinement round"), std::string::npos) << r.problem;
+
+  r = coordinator.OnRefinements("w", "s", a.round, a.batch, a.epoch, {good[0], good[0]}, now);
+  EXPECT_EQ(r.new_results, 1u);
+  EXPECT_EQ(r.duplicates, 1u);
+  EXPECT_FALSE(r.job_complete);
+  EXPECT_FALSE(coordinator.Report("s")->complete);
+  const WorkBatch& c = batches[1];
+  r = coordinator.OnRefinements("w", "s", c.assignment.round, c.assignment.batch, c.assignment.epoch,
+                                Refine(sphere, level, data, c), now);
+  EXPECT_EQ(r.new_results, 1u);
+  EXPECT_TRUE(r.job_complete);
+  report = *coordinator.Report("s");
+  EXPECT_TRUE(report.complete);
+  EXPECT_EQ(report.refine_done, 2u);
+}
+
+// A force-closure evaluation of candidate `id` with ε `epsilon`, made up.
+planner::Evaluation Grasped(const planner::CandidateId& id, double epsilon) {
+  planner::Evaluation e;
+  e.candidate.id = id;
+  e.result.status = sim::EvalStatus::kGrasped;
+  e.result.force_closure = true;
+  e.result.epsilon = epsilon;
+  return e;
+}
+
 TEST(PipelineTest, CollectorIsReadyOnlyWithACompleteReportAndEveryResult) {
   Collector collector;
   const planner::PlannerConfig config = Config(planner::Mode::kFull);
   collector.StartJob("j", config);
-  planner::Evaluation e;
-  e.candidate.id = {0, 3, 1};
-  e.result.status = sim::EvalStatus::kGrasped;
-  e.result.force_closure = true;
-  e.result.epsilon = 0.25;
+  const planner::Evaluation e = Grasped({0, 3, 1}, 0.25);
   EXPECT_EQ(collector.OnResults("j", 1, {e, e}), 1u);
   EXPECT_EQ(collector.OnResults("unknown", 1, {e}), 0u);
   PlanRounds report;
@@ -392,6 +540,49 @@ TEST(PipelineTest, CollectorIsReadyOnlyWithACompleteReportAndEveryResult) {
   EXPECT_EQ(collector.Progress("j")->stable, 0u);
   EXPECT_EQ(collector.Progress("j")->best_epsilon, 0.0);
   EXPECT_FALSE(collector.Progress("j")->ready);
+}
+
+
+// With refinement, a complete report's refine_tasks are due too; a refinement of another
+// candidate than the ranker's own task fails the ranking loudly, never merges silently.
+TEST(PipelineTest, CollectorWaitsForTheReportsRefinementsAndChecksTheyFitItsRanking) {
+  Collector collector;
+  planner::PlannerConfig config = Config(planner::Mode::kFull, 0, 1);
+  collector.StartJob("j", config);
+  const planner::Evaluation e = Grasped({0, 3, 1}, 0.25);
+  collector.OnResults("j", 1, {e});
+  PlanRounds report;
+  report.job_id = "j";
+  report.rounds.resize(1);
+  report.rounds[0].simulated = 1;
+  report.refine_tasks = 1;
+  collector.OnReport(report);
+  EXPECT_FALSE(collector.Progress("j")->ready);  // the report is not complete
+  EXPECT_EQ(collector.Progress("j")->missing, 0u);
+  report.complete = true;
+  collector.OnReport(report);
+  EXPECT_EQ(collector.Progress("j")->missing, 1u);
+  EXPECT_FALSE(collector.Progress("j")->ready);
+  RefineResult stray{5, {}};  // no such task: does not count
+  stray.refinement.candidate = e.candidate;
+  EXPECT_EQ(collector.OnRefinements("j", {stray}), 1u);
+  EXPECT_EQ(collector.Progress("j")->missing, 1u);
+  RefineResult other{0, {}};
+  other.refinement.candidate.id = {0, 4, 0};
+  other.refinement.simulations = 3;
+  EXPECT_EQ(collector.OnRefinements("j", {other, other}), 1u);
+  const CollectedProgress p = *collector.Progress("j");
+  EXPECT_TRUE(p.ready);
+  EXPECT_EQ(p.refinement_simulations, 3u + 0u);
+  DTGRASP_EXPECT_THROWS_MESSAGE(collector.Finish("j"), std::runtime_error,
+                                "the refinement of grasp 0 is of candidate 0/4/0, the ranker's grasp is 0/3/1");
+  report.refine_tasks = 2;
+  collector.OnReport(report);
+  collector.OnRefinements("j", {RefineResult{1, {}}});
+  DTGRASP_EXPECT_THROWS_MESSAGE(collector.Finish("j"), std::runtime_error,
+                                "the candidates service refined 2 grasps, the ranker's ranking has 1 to refine");
+  collector.Reset("j");
+  EXPECT_EQ(collector.Progress("j")->refined, 0u);
 }
 
 }  // namespace
