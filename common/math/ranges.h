@@ -73,5 +73,11 @@ inline constexpr Range kLimitRange{0, kInf, false, true};
 inline constexpr Range kPositionToleranceRange{0, 1};
 inline constexpr Range kAngleToleranceDegRange{0, 180};
 inline constexpr Range kJointToleranceDegRange{0, 360};
+/// Refinement (planner::RefineConfig; IDL PlanParams.refine_top, refine_per_grasp,
+/// refine_budget_share): grasps refined (0 = off), simulations per grasp, the share of a
+/// total budget kept for it.
+inline constexpr Range kRefineTopRange{0, 100};
+inline constexpr Range kRefinePerGraspRange{1, 10000};
+inline constexpr Range kRefineBudgetShareRange{0, 1};
 
 }  // namespace dtgrasp::math

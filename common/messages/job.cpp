@@ -33,6 +33,20 @@ dtgrasp_msg_PlanMode ToMsg(planner::Mode mode) {
   return dtgrasp_msg_PLAN_GREEDY;
 }
 
+dtgrasp_msg_RefineAlgorithm ToMsg(planner::RefineAlgorithm algorithm) {
+  switch (algorithm) {
+    case planner::RefineAlgorithm::kSbplx:
+      return dtgrasp_msg_REFINE_SBPLX;
+    case planner::RefineAlgorithm::kBobyqa:
+      return dtgrasp_msg_REFINE_BOBYQA;
+    case planner::RefineAlgorithm::kCobyla:
+      return dtgrasp_msg_REFINE_COBYLA;
+    case planner::RefineAlgorithm::kNelderMead:
+      return dtgrasp_msg_REFINE_NELDERMEAD;
+  }
+  return dtgrasp_msg_REFINE_SBPLX;
+}
+
 }  // namespace
 
 planner::PlannerConfig ToPlannerConfig(const dtgrasp_msg_PlanParams& p, std::string_view where) {
@@ -78,6 +92,28 @@ planner::PlannerConfig ToPlannerConfig(const dtgrasp_msg_PlanParams& p, std::str
   c.distinct.joint_tolerance_deg =
       InRange(p.joint_tolerance_deg, math::kJointToleranceDegRange, field("joint_tolerance_deg"));
   c.compute_volume = p.compute_volume;
+  // Refinement came last (appendable): a publisher that predates it sends zeros, and with
+  // refine_top 0 the other refinement fields are not read.
+  c.refine.top = static_cast<int>(InRange(p.refine_top, math::kRefineTopRange, field("refine_top")));
+  if (c.refine.top > 0) {
+    c.refine.per_grasp =
+        static_cast<std::size_t>(InRange(p.refine_per_grasp, math::kRefinePerGraspRange, field("refine_per_grasp")));
+    c.refine.budget_share = InRange(p.refine_budget_share, math::kRefineBudgetShareRange, field("refine_budget_share"));
+    switch (internal::Enum<dtgrasp_msg_RefineAlgorithm>(p.refine_algorithm, 4, field("refine_algorithm"))) {
+      case dtgrasp_msg_REFINE_SBPLX:
+        c.refine.algorithm = planner::RefineAlgorithm::kSbplx;
+        break;
+      case dtgrasp_msg_REFINE_BOBYQA:
+        c.refine.algorithm = planner::RefineAlgorithm::kBobyqa;
+        break;
+      case dtgrasp_msg_REFINE_COBYLA:
+        c.refine.algorithm = planner::RefineAlgorithm::kCobyla;
+        break;
+      case dtgrasp_msg_REFINE_NELDERMEAD:
+        c.refine.algorithm = planner::RefineAlgorithm::kNelderMead;
+        break;
+    }
+  }
   try {
     c.Validate();  // the cross-field rules, should the library add any
   } catch (const std::invalid_argument& e) {
@@ -107,6 +143,11 @@ dtgrasp_msg_PlanParams ToPlanParams(const planner::PlannerConfig& c) {
   p.angle_tolerance_deg = c.distinct.angle_tolerance_deg;
   p.joint_tolerance_deg = c.distinct.joint_tolerance_deg;
   p.compute_volume = c.compute_volume;
+  p.refine_top = static_cast<std::uint16_t>(std::clamp(c.refine.top, 0, 65535));
+  p.refine_per_grasp = static_cast<std::uint32_t>(
+      std::min<std::size_t>(c.refine.per_grasp, std::numeric_limits<std::uint32_t>::max()));
+  p.refine_budget_share = c.refine.budget_share;
+  p.refine_algorithm = ToMsg(c.refine.algorithm);
   return p;
 }
 

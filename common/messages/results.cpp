@@ -115,6 +115,22 @@ SimResultsOut::SimResultsOut(const SimResults& r) {
   sample_.round = static_cast<std::uint16_t>(r.round);
   sample_.results = Borrow<dds_sequence_dtgrasp_msg_CandidateResult>(items_);
   sample_.evaluation_seconds = r.evaluation_seconds;
+  if (r.refinements.size() > dtgrasp_msg_MAX_REFINE_ITEMS) {
+    throw std::length_error("SimResults.refinements: " + std::to_string(r.refinements.size()) +
+                            " refinements, at most " + std::to_string(dtgrasp_msg_MAX_REFINE_ITEMS));
+  }
+  refined_results_.reserve(r.refinements.size());
+  refinements_.resize(r.refinements.size());
+  for (std::size_t i = 0; i < r.refinements.size(); ++i) {
+    const pipeline::RefineResult& in = r.refinements[i];
+    dtgrasp_msg_RefinedGrasp& o = refinements_[i];
+    o.grasp = static_cast<std::uint32_t>(in.grasp);
+    o.improved = in.refinement.improved;
+    Encode(in.refinement.candidate, &o.candidate);
+    o.result = refined_results_.emplace_back(in.refinement.result).sample();
+    o.simulations = static_cast<std::uint32_t>(std::min<std::size_t>(in.refinement.simulations, UINT32_MAX));
+  }
+  sample_.refinements = Borrow<dds_sequence_dtgrasp_msg_RefinedGrasp>(refinements_);
 }
 
 SimResults DecodeSimResults(const dtgrasp_msg_SimResults& s) {
@@ -130,6 +146,20 @@ SimResults DecodeSimResults(const dtgrasp_msg_SimResults& s) {
                          Decode(s.results._buffer[i].result, field + ".result")});
   }
   r.evaluation_seconds = Finite(s.evaluation_seconds, "SimResults.evaluation_seconds");
+  for (std::uint32_t i = 0; i < s.refinements._length; ++i) {
+    const dtgrasp_msg_RefinedGrasp& o = s.refinements._buffer[i];
+    const std::string field = At("SimResults.refinements", i);
+    pipeline::RefineResult out;
+    out.grasp = o.grasp;
+    out.refinement.improved = o.improved;
+    out.refinement.candidate = Decode(o.candidate, field + ".candidate");
+    if (o.improved && !out.refinement.candidate.refined) {
+      throw BadSample(field + ".candidate is improved but not marked refined");
+    }
+    out.refinement.result = Decode(o.result, field + ".result");
+    out.refinement.simulations = o.simulations;
+    r.refinements.push_back(std::move(out));
+  }
   return r;
 }
 
@@ -167,6 +197,9 @@ GraspSetOut::GraspSetOut(const GraspSet& g) {
   sample_.start_blocked = static_cast<std::uint32_t>(s.start_blocked);
   sample_.approach_blocked = static_cast<std::uint32_t>(s.approach_blocked);
   sample_.final_blocked = static_cast<std::uint32_t>(s.final_blocked);
+  sample_.refined = static_cast<std::uint32_t>(s.refined);
+  sample_.refined_improved = static_cast<std::uint32_t>(s.refined_improved);
+  sample_.refinement_simulations = static_cast<std::uint32_t>(s.refinement_simulations);
   sample_.distinct = static_cast<std::uint32_t>(s.distinct);
   sample_.distinct_stable = static_cast<std::uint32_t>(s.distinct_stable);
   sample_.best_epsilon = s.best_epsilon;
@@ -200,6 +233,9 @@ GraspSet DecodeGraspSet(const dtgrasp_msg_GraspSet& m) {
   s.start_blocked = m.start_blocked;
   s.approach_blocked = m.approach_blocked;
   s.final_blocked = m.final_blocked;
+  s.refined = m.refined;
+  s.refined_improved = m.refined_improved;
+  s.refinement_simulations = m.refinement_simulations;
   s.distinct = m.distinct;
   s.distinct_stable = m.distinct_stable;
   s.best_epsilon = Finite(m.best_epsilon, "GraspSet.best_epsilon");

@@ -9,6 +9,7 @@
 #include "dtgrasp.h"
 #include "messages/job.h"
 #include "messages/messages.h"
+#include "pipeline/coordinator.h"
 #include "planner/planner.h"
 #include "sim/sim.h"
 
@@ -49,11 +50,14 @@ struct SimResults {
   int round = 1;
   std::vector<planner::Evaluation> results;  ///< in the batch's order
   double evaluation_seconds = 0.0;
+  /// A refinement batch's outcomes, in the batch's order (results is empty then).
+  std::vector<pipeline::RefineResult> refinements;
 };
 
 class SimResultsOut {
  public:
-  /// Throws std::length_error as EvalResultOut, or over MAX_BATCH_CANDIDATES results.
+  /// Throws std::length_error as EvalResultOut, or over MAX_BATCH_CANDIDATES results or
+  /// MAX_REFINE_ITEMS refinements.
   explicit SimResultsOut(const SimResults& results);
   SimResultsOut(const SimResultsOut&) = delete;
   SimResultsOut& operator=(const SimResultsOut&) = delete;
@@ -62,10 +66,13 @@ class SimResultsOut {
  private:
   std::vector<EvalResultOut> results_;
   std::vector<dtgrasp_msg_CandidateResult> items_;
+  std::vector<EvalResultOut> refined_results_;
+  std::vector<dtgrasp_msg_RefinedGrasp> refinements_;
   dtgrasp_msg_SimResults sample_{};
 };
 
-/// Throws BadSample (empty ids, a bad candidate or result).
+/// Throws BadSample (empty ids, a bad candidate or result; an improved refinement whose
+/// candidate is not marked refined).
 SimResults DecodeSimResults(const dtgrasp_msg_SimResults& sample);
 
 struct GraspSet {

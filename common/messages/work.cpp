@@ -21,6 +21,7 @@ void Encode(const planner::Candidate& c, dtgrasp_msg_Candidate* out) {
   internal::SetVec3(c.thumb_O, out->thumb_O);
   internal::Encode(c.X_OH, &out->X_OH);
   out->spread = c.spread;
+  out->refined = c.refined;
 }
 
 planner::Candidate Decode(const dtgrasp_msg_Candidate& s, const std::string& where) {
@@ -36,6 +37,7 @@ planner::Candidate Decode(const dtgrasp_msg_Candidate& s, const std::string& whe
   c.thumb_O = internal::Vec3(s.thumb_O, where + ".thumb_O");
   c.X_OH = internal::Decode(s.X_OH, where + ".X_OH");
   c.spread = Finite(s.spread, where + ".spread");
+  c.refined = s.refined;
   return c;
 }
 
@@ -44,8 +46,21 @@ WorkAssignmentOut::WorkAssignmentOut(const WorkAssignment& w) {
     throw std::length_error("WorkAssignment.candidates: " + std::to_string(w.candidates.size()) +
                             " candidates, at most " + std::to_string(dtgrasp_msg_MAX_BATCH_CANDIDATES));
   }
+  if (w.refinements.size() > dtgrasp_msg_MAX_REFINE_ITEMS) {
+    throw std::length_error("WorkAssignment.refinements: " + std::to_string(w.refinements.size()) +
+                            " refinements, at most " + std::to_string(dtgrasp_msg_MAX_REFINE_ITEMS));
+  }
   candidates_.resize(w.candidates.size());
   for (std::size_t i = 0; i < w.candidates.size(); ++i) Encode(w.candidates[i], &candidates_[i]);
+  starts_.reserve(w.refinements.size());
+  refinements_.resize(w.refinements.size());
+  for (std::size_t i = 0; i < w.refinements.size(); ++i) {
+    const planner::RefineTask& t = w.refinements[i];
+    refinements_[i].grasp = static_cast<std::uint32_t>(t.grasp);
+    Encode(t.candidate, &refinements_[i].candidate);
+    refinements_[i].start = starts_.emplace_back(t.start).sample();
+    refinements_[i].budget = static_cast<std::uint32_t>(std::min<std::size_t>(t.budget, UINT32_MAX));
+  }
   SetString(sample_.worker_id, w.worker_id, "WorkAssignment.worker_id");
   SetString(sample_.job_id, w.job_id, "WorkAssignment.job_id");
   sample_.round = static_cast<std::uint16_t>(w.round);
@@ -54,6 +69,7 @@ WorkAssignmentOut::WorkAssignmentOut(const WorkAssignment& w) {
   sample_.epoch = w.epoch;
   sample_.deadline_ms = w.deadline_ms;
   sample_.candidates = Borrow<dds_sequence_dtgrasp_msg_Candidate>(candidates_);
+  sample_.refinements = Borrow<dds_sequence_dtgrasp_msg_RefineItem>(refinements_);
 }
 
 WorkAssignment DecodeWorkAssignment(const dtgrasp_msg_WorkAssignment& s) {
@@ -66,9 +82,24 @@ WorkAssignment DecodeWorkAssignment(const dtgrasp_msg_WorkAssignment& s) {
   w.batch_id = s.batch_id;
   w.epoch = s.epoch;
   w.deadline_ms = s.deadline_ms;
-  if (s.candidates._length == 0) throw BadSample("WorkAssignment.candidates is empty");
+  if (s.candidates._length == 0 && s.refinements._length == 0) {
+    throw BadSample("WorkAssignment has no candidate and no refinement");
+  }
+  if (s.candidates._length > 0 && s.refinements._length > 0) {
+    throw BadSample("WorkAssignment has both candidates and refinements");
+  }
   for (std::uint32_t i = 0; i < s.candidates._length; ++i) {
     w.candidates.push_back(Decode(s.candidates._buffer[i], At("WorkAssignment.candidates", i)));
+  }
+  for (std::uint32_t i = 0; i < s.refinements._length; ++i) {
+    const dtgrasp_msg_RefineItem& r = s.refinements._buffer[i];
+    const std::string field = At("WorkAssignment.refinements", i);
+    planner::RefineTask t;
+    t.grasp = r.grasp;
+    t.candidate = Decode(r.candidate, field + ".candidate");
+    t.start = Decode(r.start, field + ".start");
+    t.budget = static_cast<std::size_t>(internal::InRange(r.budget, math::kRefinePerGraspRange, field + ".budget"));
+    w.refinements.push_back(std::move(t));
   }
   return w;
 }
@@ -153,6 +184,9 @@ PlanRoundsOut::PlanRoundsOut(const PlanRounds& r) {
   sample_.done = static_cast<std::uint32_t>(r.current.done);
   sample_.stamp_us = r.stamp_us;
   sample_.generated_ahead = static_cast<std::uint32_t>(r.generated_ahead);
+  sample_.refine_tasks = static_cast<std::uint32_t>(r.refine_tasks);
+  sample_.refine_dispatched = static_cast<std::uint32_t>(r.refine_dispatched);
+  sample_.refine_done = static_cast<std::uint32_t>(r.refine_done);
 }
 
 PlanRounds DecodePlanRounds(const dtgrasp_msg_PlanRounds& s) {
@@ -188,6 +222,9 @@ PlanRounds DecodePlanRounds(const dtgrasp_msg_PlanRounds& s) {
   r.current = {s.round, s.level, s.generated, s.dispatched, s.done};
   r.stamp_us = s.stamp_us;
   r.generated_ahead = s.generated_ahead;
+  r.refine_tasks = s.refine_tasks;
+  r.refine_dispatched = s.refine_dispatched;
+  r.refine_done = s.refine_done;
   return r;
 }
 

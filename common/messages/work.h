@@ -9,6 +9,7 @@
 
 #include "dtgrasp.h"
 #include "messages/messages.h"
+#include "messages/results.h"
 #include "pipeline/coordinator.h"
 #include "planner/planner.h"
 
@@ -28,12 +29,14 @@ struct WorkAssignment {
   std::uint64_t batch_id = 0;
   std::uint32_t epoch = 0;
   std::uint32_t deadline_ms = 0;
-  std::vector<planner::Candidate> candidates;
+  std::vector<planner::Candidate> candidates;  ///< empty in a refinement batch
+  std::vector<planner::RefineTask> refinements;  ///< a refinement batch's tasks (level 0)
 };
 
 class WorkAssignmentOut {
  public:
-  /// Throws std::length_error for a string over its bound or over MAX_BATCH_CANDIDATES.
+  /// Throws std::length_error for a string over its bound, over MAX_BATCH_CANDIDATES
+  /// candidates or MAX_REFINE_ITEMS refinements, or as EvalResultOut.
   explicit WorkAssignmentOut(const WorkAssignment& work);
   WorkAssignmentOut(const WorkAssignmentOut&) = delete;
   WorkAssignmentOut& operator=(const WorkAssignmentOut&) = delete;
@@ -41,10 +44,14 @@ class WorkAssignmentOut {
 
  private:
   std::vector<dtgrasp_msg_Candidate> candidates_;
+  std::vector<EvalResultOut> starts_;
+  std::vector<dtgrasp_msg_RefineItem> refinements_;
   dtgrasp_msg_WorkAssignment sample_{};
 };
 
-/// Throws BadSample (empty ids, no candidate, round 0, a bad candidate).
+/// Throws BadSample (empty ids, round 0, a bad candidate or start; neither candidates nor
+/// refinements, or both; a refinement's budget out of math::kRefinePerGraspRange
+/// ([1, 10000]).
 WorkAssignment DecodeWorkAssignment(const dtgrasp_msg_WorkAssignment& sample);
 
 enum class WorkerState { kStarting, kIdle, kBusy, kStopping };

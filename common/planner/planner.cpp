@@ -213,14 +213,24 @@ Eigen::AlignedBox3d SimulationRegion(const hand::HandModel& hand, const superqua
   }
   if (region.isEmpty()) throw std::invalid_argument("SimulationRegion: the tree has no nodes");
   double grow = config.candidates.standoff + hand.settings().tcp_depth + ReachRadius(hand, config);
-  // Refinement moves a start off its candidate's: across the approach by up to
-  // bound x step_position on each of two axes, backed off by bound x step_standoff (its
-  // tilt turns the start about A, keeping the distance).
-  if (config.refine.top > 0) {
-    const RefineConfig& r = config.refine;
-    grow += r.bound * (std::sqrt(2.0) * r.step_position + r.step_standoff);
-  }
+  if (config.refine.top > 0) grow += RefineMove(config.refine);
   return Eigen::AlignedBox3d(region.min().array() - grow, region.max().array() + grow);
+}
+
+double RefineMove(const RefineConfig& r) {
+  // Across the approach by up to bound x step_position on each of two axes, backed off by
+  // bound x step_standoff; the tilt turns the start about A, keeping its distance.
+  return r.bound * (std::sqrt(2.0) * r.step_position + r.step_standoff);
+}
+
+Eigen::AlignedBox3d RefineRegion(const hand::HandModel& hand, const Candidate& candidate, const PlannerConfig& config) {
+  const double radius =
+      (candidate.X_OH.translation() - candidate.p_OA).norm() + RefineMove(config.refine) + ReachRadius(hand, config);
+  if (!std::isfinite(radius) || !candidate.p_OA.allFinite()) {
+    throw std::invalid_argument("RefineRegion: the candidate is not finite");
+  }
+  const Eigen::Vector3d r = Eigen::Vector3d::Constant(radius);
+  return Eigen::AlignedBox3d(candidate.p_OA - r, candidate.p_OA + r);
 }
 
 void UseEnvironment(PlannerConfig& config, std::shared_ptr<const octomap::OcTree> occupied,

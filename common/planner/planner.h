@@ -287,6 +287,16 @@ void UseEnvironment(PlannerConfig& config, std::shared_ptr<const octomap::OcTree
 Eigen::AlignedBox3d SimulationRegion(const hand::HandModel& hand, const superquadric::DecompositionTree& tree,
                                      const PlannerConfig& config);
 
+/// How far refinement moves a start from its approach point A beyond the start's own
+/// distance from A, at most, m: bound x (sqrt(2) step_position + step_standoff) (the tilt
+/// turns the start about A, keeping its distance).
+double RefineMove(const RefineConfig& refine);
+
+/// The box (in O) that every simulation of the refinement of `candidate` stays in: about
+/// its approach point A, the start's distance from A plus RefineMove plus ReachRegion's
+/// radius either way. Throws std::invalid_argument for a candidate that is not finite.
+Eigen::AlignedBox3d RefineRegion(const hand::HandModel& hand, const Candidate& candidate, const PlannerConfig& config);
+
 /// The box (in O) that a simulation starting with the hand's origin at p_OH stays in:
 /// p_OH ± (the hand's reach + the max travel + the largest clearance, 0.05 m).
 Eigen::AlignedBox3d ReachRegion(const hand::HandModel& hand, const Eigen::Vector3d& p_OH, const PlannerConfig& config);

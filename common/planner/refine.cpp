@@ -1,5 +1,7 @@
 #include "planner/refine.h"
 
+#include "math/ranges.h"
+
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -61,9 +63,9 @@ RefineAlgorithm ParseRefineAlgorithm(std::string_view text) {
 }
 
 void RefineConfig::Validate() const {
-  CheckIn("top", top, 0, 100);
-  CheckIn("per_grasp", static_cast<double>(per_grasp), 1, 10000);
-  CheckIn("budget_share", budget_share, 0.0, 1.0);
+  CheckIn("top", top, math::kRefineTopRange.min, math::kRefineTopRange.max);
+  CheckIn("per_grasp", static_cast<double>(per_grasp), math::kRefinePerGraspRange.min, math::kRefinePerGraspRange.max);
+  CheckIn("budget_share", budget_share, math::kRefineBudgetShareRange.min, math::kRefineBudgetShareRange.max);
   CheckIn("step_position", step_position, 1e-5, 0.05);
   CheckIn("step_standoff", step_standoff, 0.0, 0.05);
   CheckIn("step_roll_deg", step_roll_deg, 0.0, 90.0);

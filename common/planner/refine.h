@@ -32,13 +32,14 @@ std::string_view ToString(RefineAlgorithm algorithm);
 RefineAlgorithm ParseRefineAlgorithm(std::string_view text);
 
 struct RefineConfig {
-  /// Distinct grasps refined, best first, [0, 100]; 0: no refinement.
+  /// Distinct grasps refined, best first, math::kRefineTopRange ([0, 100]); 0: no
+  /// refinement.
   int top = 0;
-  /// Simulations per refined grasp at most, [1, 10000]. (40: the best of planner_bench's
-  /// sweep, bench/planner.)
+  /// Simulations per refined grasp at most, math::kRefinePerGraspRange ([1, 10000]). (40:
+  /// the best of planner_bench's sweep, bench/planner.)
   std::size_t per_grasp = 40;
   /// Under a total simulation budget (PlannerConfig::max_simulations), the share of it
-  /// kept for refinement at most, [0, 1]: the planning rounds get the rest, and
+  /// kept for refinement at most, math::kRefineBudgetShareRange ([0, 1]): the planning rounds get the rest, and
   /// refinement what they leave (at most top x per_grasp). 0.3 from planner_bench with the
   /// Barrett after GraspIt!'s meshes: against the better naive sampler at 100 / 300 / 1 000
   /// simulations, shares 0.5, 0.3, 0.2 gave x0.84 / 0.98 / 1.04, x0.90 / 1.00 / 1.04 and

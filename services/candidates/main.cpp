@@ -9,7 +9,9 @@
 // the batch goes to another worker. Results are counted once per candidate. In greedy
 // mode, when a round completes the decision is taken and the next round dispatched; in
 // the other modes every round is dispatched at the start (one after the other: the
-// workers never wait for a round's last results), and rounds complete in planning order. After each
+// workers never wait for a round's last results), and rounds complete in planning order.
+// With refinement (PlanParams.refine_top), once the last round is complete the best
+// grasps' refinement tasks go out as one more round, one task a batch. After each
 // change the job's PlanRounds is published for the ranker and monitors. A cancel
 // (JobControl) or another service's FAILED stops the job; a replay (JobControl, from a
 // ranker that lost results) plans it again from its first round.
@@ -108,6 +110,7 @@ class Candidates {
       work.deadline_ms = static_cast<std::uint32_t>(
           std::chrono::duration_cast<std::chrono::milliseconds>(a.deadline - now).count());
       work.candidates = std::move(b.candidates);
+      work.refinements = std::move(b.refinements);
       try {
         Writer(a.worker).Write(messages::WorkAssignmentOut(work).sample());
       } catch (const std::exception& e) {  // e.g. a worker that stopped reading: the deadline reassigns
@@ -257,8 +260,11 @@ class Candidates {
         }
         if (!coordinator_.HasJob(r.job_id)) continue;  // finished, cancelled, or from before a restart
         const bool was_lost = Lost(r.worker_id);
-        const pipeline::ResultsOutcome o = coordinator_.OnResults(
-            r.worker_id, r.job_id, static_cast<dispatch::RoundId>(r.round), r.batch_id, r.epoch, r.results, now);
+        const auto round = static_cast<dispatch::RoundId>(r.round);
+        const pipeline::ResultsOutcome o =
+            r.refinements.empty()
+                ? coordinator_.OnResults(r.worker_id, r.job_id, round, r.batch_id, r.epoch, r.results, now)
+                : coordinator_.OnRefinements(r.worker_id, r.job_id, round, r.batch_id, r.epoch, r.refinements, now);
         // A lost worker's results re-admit it (dispatch/dispatcher.h) before its next status
         // would: say so, as for a status.
         if (was_lost && !Lost(r.worker_id)) {
@@ -277,8 +283,14 @@ class Candidates {
                          "level " + std::to_string(l.level) + " done: " + std::to_string(l.simulated) +
                              " simulated, " + std::to_string(l.stable) + " stable");
           }
+          if (o.refine_tasks > 0) {
+            service::Log(kName, r.job_id, "refining the best " + std::to_string(o.refine_tasks) + " grasps");
+          }
           PublishRounds(r.job_id);
           if (o.job_complete) Finished(r.job_id);
+        } else if (o.job_complete) {
+          PublishRounds(r.job_id);
+          Finished(r.job_id);
         } else if (Clock::now() - last_rounds_[r.job_id] > std::chrono::milliseconds(500)) {
           PublishRounds(r.job_id);
         }
@@ -376,7 +388,9 @@ class Candidates {
     const auto report = coordinator_.Report(id);
     service::Log(kName, id, std::string("plan complete: ") + std::to_string(report->rounds.size()) + " rounds" +
                                 (report->greedy_stopped ? ", greedy stopped" : "") +
-                                (report->budget_reached ? ", budget reached" : ""));
+                                (report->budget_reached ? ", budget reached" : "") +
+                                (report->refine_tasks > 0 ? ", " + std::to_string(report->refine_tasks) + " grasps refined"
+                                                          : ""));
     coordinator_.RemoveJob(id);
     finished_.insert(id);
     last_rounds_.erase(id);

@@ -1,6 +1,7 @@
 // dtgrasp plan MESH [--units mm] [--leaves 6] [--mode greedy|full|level=K] [--threshold 0.1]
 //              [--top 10] [--threads N] [--budget N] [--max-candidates N] [--force] [-o DIR]
-//              [--refine K] [--refine-sims N] [--refine-algorithm sbplx|bobyqa|cobyla|neldermead]
+//              [--refine K] [--refine-sims N] [--refine-share F]
+//              [--refine-algorithm sbplx|bobyqa|cobyla|neldermead]
 //              [--env SCENE.bt|.ot] [--object-pose x,y,z,qw,qx,qy,qz] [--table] [--clearance M]
 
 #include <algorithm>
@@ -39,8 +40,6 @@ struct PlanOptions {
   std::string hand;
   bool no_cache = false;
   int threads = 0;
-  planner::RefineConfig refine;
-  std::string refine_algorithm = "sbplx";
   EnvironmentOptions environment;
 };
 
@@ -51,16 +50,6 @@ void RegisterPlan(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("plan", "Plan stable grasps on a mesh: decompose, sample candidates on the tree, "
                                              "simulate, rank");
   AddPlannerOptions(cmd, &opts->planner);
-  cmd->add_option("--refine", opts->refine.top,
-                  "Refine the best K distinct grasps by a local search over their start poses (0: off)")
-      ->check(CLI::Range(0, 100))
-      ->default_val(opts->refine.top);
-  cmd->add_option("--refine-sims", opts->refine.per_grasp, "Simulations per refined grasp at most")
-      ->check(CLI::Range(1, 10000))
-      ->default_val(opts->refine.per_grasp);
-  cmd->add_option("--refine-algorithm", opts->refine_algorithm, "NLopt's local derivative-free algorithm")
-      ->check(CLI::IsMember({"sbplx", "bobyqa", "cobyla", "neldermead"}))
-      ->default_val(opts->refine_algorithm);
   cmd->add_option("--threads", opts->threads,
                   "Simulation threads (0: one per core), at most " + std::to_string(planner::kMaxThreads) +
                       "; results do not depend on it")
@@ -74,8 +63,6 @@ void RegisterPlan(CLI::App& app) {
   cmd->callback([opts]() {
     planner::PlannerConfig config = PlannerConfigOf(&opts->planner);
     config.threads = opts->threads;
-    config.refine = opts->refine;
-    config.refine.algorithm = planner::ParseRefineAlgorithm(opts->refine_algorithm);
     config.Validate();
     if (const unsigned cores = std::thread::hardware_concurrency();
         cores > 0 && static_cast<unsigned>(config.threads) > cores) {

@@ -44,14 +44,30 @@ void AddPlannerOptions(CLI::App* cmd, PlannerOptions* opts) {
       ->check(Unsigned())
       ->default_val(c.sample_points);
   cmd->add_option("--seed", c.seed, "Seed of the surface sampling")->check(Unsigned())->default_val(c.seed);
+  cmd->add_option("--refine", c.refine_top,
+                  "Refine the best K distinct grasps by a local search over their start poses (0: off)")
+      ->check(CLI::Range(0, 100))
+      ->default_val(c.refine_top);
+  cmd->add_option("--refine-sims", c.refine_per_grasp, "Simulations per refined grasp at most")
+      ->check(CLI::Range(1, 10000))
+      ->default_val(c.refine_per_grasp);
+  cmd->add_option("--refine-share", c.refine_budget_share,
+                  "Under --budget, the share of it kept for refinement at most (the rounds get the rest)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->default_val(c.refine_budget_share);
+  cmd->add_option("--refine-algorithm", opts->refine_algorithm, "NLopt's local derivative-free algorithm")
+      ->check(CLI::IsMember({"sbplx", "bobyqa", "cobyla", "neldermead"}))
+      ->default_val(opts->refine_algorithm);
 }
 
 planner::PlannerConfig PlannerConfigOf(PlannerOptions* opts) {
   planner::PlannerConfig mode;
   std::tie(mode.mode, mode.level) = planner::ParseMode(opts->mode);
+  mode.refine.algorithm = planner::ParseRefineAlgorithm(opts->refine_algorithm);
   const dtgrasp_msg_PlanParams parsed = messages::ToPlanParams(mode);
   opts->params.mode = parsed.mode;
   opts->params.single_level = parsed.single_level;
+  opts->params.refine_algorithm = parsed.refine_algorithm;
   return messages::ToPlannerConfig(opts->params);
 }
 

@@ -23,15 +23,18 @@ struct PlannerOptions {
   std::string units = "m";
   std::string mode = "greedy";
   bool force = false;
+  std::string refine_algorithm = "sbplx";
   dtgrasp_msg_PlanParams params = messages::DefaultPlanParams();
 };
 
 /// Adds MESH, --units, --leaves, --mode, --threshold, --top, --budget, --max-candidates,
-/// --force, --spacing, --standoff, --mu, --points and --seed to `cmd`, reading into
+/// --force, --spacing, --standoff, --mu, --points, --seed, --refine, --refine-sims,
+/// --refine-share and --refine-algorithm to `cmd`, reading into
 /// `*opts` (which must outlive the parse).
 void AddPlannerOptions(CLI::App* cmd, PlannerOptions* opts);
 
-/// The config the options stand for (threads 0): --mode parsed into the params, then
+/// The config the options stand for (threads 0): --mode and --refine-algorithm parsed
+/// into the params, then
 /// messages::ToPlannerConfig, the one mapping the services use too. Throws
 /// std::invalid_argument naming the option's field for a value out of range.
 planner::PlannerConfig PlannerConfigOf(PlannerOptions* opts);

@@ -4,7 +4,8 @@
 // harmless, nothing is counted twice (pipeline::Collector) — and publishes its JobStatus
 // (SIMULATING with the progress, about twice a second). When the candidates service
 // reports the plan complete and every result is in, it ranks and clusters them with the
-// planner's own final stages, computes the reported grasps' volumes on the job's mesh,
+// planner's own final stages (with refinement, once every refinement is in too, merging
+// them as Plan does), computes the reported grasps' volumes on the job's mesh,
 // writes the same archive as `dtgrasp plan -o` (DIR/<job>/grasps.json, grasps.pb) and
 // publishes the GraspSet and JobStatus DONE.
 //
@@ -166,7 +167,10 @@ class Ranker {
             if (finished_.count(r.job_id) == 0) KeepEarly(early_rounds_, r.job_id, r);  // before its request
             continue;
           }
-          if (!it->second.rounds || it->second.rounds->rounds.size() != r.rounds.size()) {
+          // What is due changes with the rounds completed and, for refinements, when the
+          // report turns complete: the grace for missing results starts then.
+          if (!it->second.rounds || it->second.rounds->rounds.size() != r.rounds.size() ||
+              it->second.rounds->complete != r.complete) {
             it->second.report_changed = Clock::now();
           }
           it->second.rounds = r;
@@ -183,6 +187,7 @@ class Ranker {
           const messages::SimResults r = messages::DecodeSimResults(loan[i]);
           if (jobs_.count(r.job_id) == 0) continue;
           collector_.OnResults(r.job_id, r.round, r.results);
+          collector_.OnRefinements(r.job_id, r.refinements);
           jobs_[r.job_id].evaluation_seconds += r.evaluation_seconds;
         } catch (const std::exception& e) {
           service::Log(kName, std::string(transport::GetString(loan[i].job_id)), std::string("results ignored: ") + e.what());
@@ -276,9 +281,15 @@ class Ranker {
     s.candidates_simulated = progress.results;
     s.grasps_stable = progress.stable;
     s.best_quality = progress.best_epsilon;
-    s.rate = job.evaluation_seconds > 0 ? static_cast<double>(progress.results) / job.evaluation_seconds : 0.0;
-    s.message = "level " + std::to_string(s.level) + ": " + std::to_string(r.current.done) + "/" +
-                std::to_string(r.current.generated) + " candidates";
+    const std::size_t simulations = progress.results + progress.refinement_simulations;
+    s.rate = job.evaluation_seconds > 0 ? static_cast<double>(simulations) / job.evaluation_seconds : 0.0;
+    if (r.current.round == 0 && r.refine_tasks > 0) {
+      s.message = "refining: " + std::to_string(progress.refined) + "/" + std::to_string(r.refine_tasks) +
+                  " grasps, " + std::to_string(progress.refinement_simulations) + " simulations";
+    } else {
+      s.message = "level " + std::to_string(s.level) + ": " + std::to_string(r.current.done) + "/" +
+                  std::to_string(r.current.generated) + " candidates";
+    }
     s.stamp_us = service::NowMicros();
     Write(s);
   }

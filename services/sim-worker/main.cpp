@@ -5,7 +5,10 @@
 // joins a running job; reads the WorkAssignments of its own partition (worker-<id>),
 // evaluates each batch with planner::EvaluateCandidate on the original mesh (one model
 // per job; a batch's candidates on --threads threads, each with its own SimData, the
-// results the same for any number) and publishes the SimResults. Announces
+// results the same for any number) and publishes the SimResults. A batch of the
+// refinement round carries refinement tasks instead: each is run with
+// planner::RunRefineTask (one task a thread: a task's simulations follow one another),
+// and the refinements published. Announces
 // itself on WorkerStatus about every 250 ms (slots = batches it holds at once) and
 // disposes its status on a clean exit. A candidate whose simulation throws (a request
 // the hand cannot do) fails the job with a JobStatus naming it. A job that names an
@@ -266,6 +269,11 @@ class SimWorker {
       });
       out.results.reserve(results.size());
       for (std::size_t i = 0; i < results.size(); ++i) out.results.push_back({work.candidates[i], std::move(results[i])});
+      out.refinements.resize(work.refinements.size());
+      model_.pool->Run(work.refinements.size(), [&](sim::SimData& data, std::size_t i) {
+        const planner::RefineTask& task = work.refinements[i];
+        out.refinements[i] = {task.grasp, planner::RunRefineTask(*model_.model, data, task, model_.config)};
+      });
     } catch (const std::exception& e) {
       const std::string message = std::string("simulation failed in batch ") + std::to_string(work.batch_id) + ": " + e.what();
       service::Log(kName, work.job_id, message);
@@ -280,9 +288,11 @@ class SimWorker {
       service::Log(kName, work.job_id, "results of batch " + std::to_string(work.batch_id) + " not sent: " + e.what());
       return;
     }
+    std::size_t simulations = out.results.size();
+    for (const pipeline::RefineResult& r : out.refinements) simulations += r.refinement.simulations;
     ++status_.batches_done;
-    status_.candidates_done += out.results.size();
-    done_.push_back({Clock::now(), out.results.size()});
+    status_.candidates_done += simulations;
+    done_.push_back({Clock::now(), simulations});
     if (queue_.empty()) status_.job_id.clear();
   }
 
@@ -303,6 +313,7 @@ class SimWorker {
     for (const planner::Candidate& c : work.candidates) {
       needed.extend(planner::ReachRegion(hand, c.X_OH.translation(), job.config));
     }
+    for (const planner::RefineTask& t : work.refinements) needed.extend(planner::RefineRegion(hand, t.candidate, job.config));
     if (needed.isEmpty() || (model_.config.culler && model_.region.contains(needed))) return;
     std::string problem;
     const messages::Environment* env = EnvironmentOf(job, &problem);

@@ -162,7 +162,8 @@ std::map<std::string, pid_t> ReadPidFile(const fs::path& file) {
   return pids;
 }
 
-// The rows of the grasp table (after its header), and the line before the table.
+// The rows of the grasp table (after its header), the line before the table, and
+// refinement's line.
 std::vector<std::string> GraspRows(const std::string& out) {
   std::vector<std::string> rows;
   std::istringstream in(out);
@@ -170,7 +171,8 @@ std::vector<std::string> GraspRows(const std::string& out) {
   for (std::string line; std::getline(in, line);) {
     if (line.rfind("rank  epsilon", 0) == 0) {
       table = true;
-    } else if (line.find("distinct force-closure grasps") != std::string::npos) {
+    } else if (line.find("distinct force-closure grasps") != std::string::npos ||
+               line.rfind("refined the best", 0) == 0) {
       rows.push_back(line);
     } else if (table && line.rfind("wrote", 0) != 0) {
       rows.push_back(line);
@@ -191,12 +193,15 @@ TEST(CliDdsTest, UpAndSubmitGivePlansGraspsAndUpStopsEveryChild) {
   TempDir dir;
   const fs::path mesh = dir / "mug.stl", pid_file = dir / "up.pids", logs = dir / "logs";
   ASSERT_EQ(RunCommand(kCli + " make-object mug -o " + Quote(mesh.string())).exit_code, 0);
-  const std::string options = " --leaves 3 --points 1000 --spacing 0.04 --mode full --top 5";
+  // With refinement: its tasks go to the workers as one more round.
+  const std::string options = " --leaves 3 --points 1000 --spacing 0.04 --mode full --top 5 --refine 3 --refine-sims 10";
   const auto plan = RunCommand(kCli + " plan " + Quote(mesh.string()) + options + " --no-cache -o " +
                                Quote((dir / "plan").string()));
   ASSERT_EQ(plan.exit_code, 0) << plan.err;
   const std::vector<std::string> plan_rows = GraspRows(plan.out);
-  ASSERT_GE(plan_rows.size(), 2u) << plan.out;
+  ASSERT_GE(plan_rows.size(), 3u) << plan.out;
+  ASSERT_NE(plan.out.find("refined the best 3 distinct grasps"), std::string::npos) << plan.out;
+  ASSERT_NE(plan.out.find("refined from"), std::string::npos) << "no refined grasp to compare:\n" << plan.out;
 
   Spawned up({kCli, "up", "--workers", "2", "--domain", std::to_string(TestDomain()), "--pid-file",
                 pid_file.string(), "--log-dir", logs.string(), "--cache", (dir / "cache").string(), "--results",

@@ -54,6 +54,9 @@ const std::map<std::string, math::Range>& Constants() {
       {"kPositionToleranceRange", math::kPositionToleranceRange},
       {"kAngleToleranceDegRange", math::kAngleToleranceDegRange},
       {"kJointToleranceDegRange", math::kJointToleranceDegRange},
+      {"kRefineTopRange", math::kRefineTopRange},
+      {"kRefinePerGraspRange", math::kRefinePerGraspRange},
+      {"kRefineBudgetShareRange", math::kRefineBudgetShareRange},
   };
   return constants;
 }
@@ -74,6 +77,9 @@ const std::map<std::string, std::string>& PlanParamsRanges() {
       {"position_tolerance", math::kPositionToleranceRange.ToString()},
       {"angle_tolerance_deg", math::kAngleToleranceDegRange.ToString()},
       {"joint_tolerance_deg", math::kJointToleranceDegRange.ToString()},
+      {"refine_top", math::kRefineTopRange.ToString()},
+      {"refine_per_grasp", math::kRefinePerGraspRange.ToString()},
+      {"refine_budget_share", math::kRefineBudgetShareRange.ToString()},
   };
   return ranges;
 }
@@ -169,6 +175,9 @@ TEST(RangesTest, TheIdlDefaultsAreTheLibrariesDefaults) {
   EXPECT_EQ(dtgrasp_msg_DEFAULT_POSITION_TOLERANCE, config.distinct.position_tolerance);
   EXPECT_EQ(dtgrasp_msg_DEFAULT_ANGLE_TOLERANCE_DEG, config.distinct.angle_tolerance_deg);
   EXPECT_EQ(dtgrasp_msg_DEFAULT_JOINT_TOLERANCE_DEG, config.distinct.joint_tolerance_deg);
+  EXPECT_EQ(dtgrasp_msg_DEFAULT_REFINE_TOP, config.refine.top);
+  EXPECT_EQ(dtgrasp_msg_DEFAULT_REFINE_PER_GRASP, config.refine.per_grasp);
+  EXPECT_EQ(dtgrasp_msg_DEFAULT_REFINE_BUDGET_SHARE, config.refine.budget_share);
 }
 
 TEST(RangesTest, DecompositionValidatesTheLeavesRange) {

@@ -136,20 +136,44 @@ TEST_F(MessagesDdsTest, OneOfEachTypeRoundTrips) {
                                              EXPECT_EQ(s.nodes._length, 1u);
                                              EXPECT_EQ(s.points._buffer[3], 0.1);
                                            });
-  const WorkAssignmentOut work(WorkAssignment{"w1", job.job_id, 1, 1, 9, 0, 1000, {SomeCandidate()}});
+  const WorkAssignmentOut work(WorkAssignment{"w1", job.job_id, 1, 1, 9, 0, 1000, {SomeCandidate()}, {}});
   RoundTrip<dtgrasp_msg_WorkAssignment>(dtgrasp_msg_WorkAssignment_desc, dtgrasp_msg_WORK_ASSIGNMENT_TOPIC,
                                         transport::qos::Work(), work.sample(),
                                         [&](const dtgrasp_msg_WorkAssignment& s) {
                                           const WorkAssignment w = DecodeWorkAssignment(s);
                                           EXPECT_TRUE(w.candidates.at(0).X_OH.matrix() == SomeCandidate().X_OH.matrix());
                                         });
-  const SimResultsOut results(SimResults{job.job_id, "w1", 9, 0, 1, {{SomeCandidate(), SomeResult()}}, 0.5});
+  const SimResultsOut results(SimResults{job.job_id, "w1", 9, 0, 1, {{SomeCandidate(), SomeResult()}}, 0.5, {}});
   RoundTrip<dtgrasp_msg_SimResults>(dtgrasp_msg_SimResults_desc, dtgrasp_msg_SIM_RESULTS_TOPIC,
                                     transport::qos::Results(), results.sample(),
                                     [&](const dtgrasp_msg_SimResults& s) {
                                       const SimResults r = DecodeSimResults(s);
                                       EXPECT_EQ(r.results.at(0).result.contacts.at(0).link_name, "finger_1_dist");
                                       EXPECT_EQ(r.results.at(0).result.volume, 1e-3);
+                                    });
+  // A refinement batch and its outcome: the appended sequences on the wire.
+  planner::Candidate refined = SomeCandidate();
+  refined.refined = true;
+  const WorkAssignmentOut refine(WorkAssignment{"w1", job.job_id, 7, 0, 10, 1, 1000, {},
+                                                {planner::RefineTask{3, SomeCandidate(), SomeResult(), 25}}});
+  RoundTrip<dtgrasp_msg_WorkAssignment>(dtgrasp_msg_WorkAssignment_desc, dtgrasp_msg_WORK_ASSIGNMENT_TOPIC,
+                                        transport::qos::Work(), refine.sample(),
+                                        [&](const dtgrasp_msg_WorkAssignment& s) {
+                                          const WorkAssignment w = DecodeWorkAssignment(s);
+                                          ASSERT_EQ(w.refinements.size(), 1u);
+                                          EXPECT_EQ(w.refinements[0].grasp, 3u);
+                                          EXPECT_EQ(w.refinements[0].budget, 25u);
+                                          EXPECT_EQ(w.refinements[0].start.volume, 1e-3);
+                                        });
+  const SimResultsOut refinements(SimResults{job.job_id, "w1", 10, 1, 7, {}, 0.5,
+                                             {pipeline::RefineResult{3, {true, refined, SomeResult(), 25}}}});
+  RoundTrip<dtgrasp_msg_SimResults>(dtgrasp_msg_SimResults_desc, dtgrasp_msg_SIM_RESULTS_TOPIC,
+                                    transport::qos::Results(), refinements.sample(),
+                                    [&](const dtgrasp_msg_SimResults& s) {
+                                      const SimResults r = DecodeSimResults(s);
+                                      ASSERT_EQ(r.refinements.size(), 1u);
+                                      EXPECT_TRUE(r.refinements[0].refinement.candidate.refined);
+                                      EXPECT_EQ(r.refinements[0].refinement.simulations, 25u);
                                     });
   const WorkerStatus worker{"w1", "localhost", ::getpid(), 2, 1, 1, WorkerState::kBusy, job.job_id, 1, 2, 3.5, 4, 5};
   RoundTrip<dtgrasp_msg_WorkerStatus>(dtgrasp_msg_WorkerStatus_desc, dtgrasp_msg_WORKER_STATUS_TOPIC,
@@ -194,7 +218,7 @@ TEST_F(MessagesDdsTest, APartitionedWriterReachesOnlyItsPartitionsReader) {
   ASSERT_TRUE(writer.WaitForReaders(1, kTimeout));
   ASSERT_TRUE(one.WaitForWriters(1, kTimeout));
   EXPECT_EQ(writer.MatchedReaders(), 1u);  // only worker-1's
-  const WorkAssignmentOut work(WorkAssignment{"1", "job", 1, 1, 1, 0, 1000, {SomeCandidate()}});
+  const WorkAssignmentOut work(WorkAssignment{"1", "job", 1, 1, 1, 0, 1000, {SomeCandidate()}, {}});
   writer.Write(work.sample());
   ASSERT_TRUE(one.WaitForData(kTimeout));
   EXPECT_EQ(one.Take().size(), 1u);

@@ -55,6 +55,10 @@ void ExpectSameCarried(const planner::PlannerConfig& a, const planner::PlannerCo
   EXPECT_EQ(a.distinct.angle_tolerance_deg, b.distinct.angle_tolerance_deg);
   EXPECT_EQ(a.distinct.joint_tolerance_deg, b.distinct.joint_tolerance_deg);
   EXPECT_EQ(a.compute_volume, b.compute_volume);
+  EXPECT_EQ(a.refine.top, b.refine.top);
+  EXPECT_EQ(a.refine.per_grasp, b.refine.per_grasp);
+  EXPECT_EQ(a.refine.budget_share, b.refine.budget_share);
+  EXPECT_EQ(a.refine.algorithm, b.refine.algorithm);
   EXPECT_EQ(a.threads, 0);
 }
 
@@ -77,6 +81,10 @@ planner::PlannerConfig UnusualConfig() {
   c.distinct.angle_tolerance_deg = 12.5;
   c.distinct.joint_tolerance_deg = 7.0;
   c.compute_volume = false;
+  c.refine.top = 3;
+  c.refine.per_grasp = 17;
+  c.refine.budget_share = 0.45;
+  c.refine.algorithm = planner::RefineAlgorithm::kCobyla;
   return c;
 }
 
@@ -120,6 +128,31 @@ TEST(PlanParamsTest, OutOfRangeFieldsAreNamed) {
   p = DefaultPlanParams();
   p.angle_tolerance_deg = 200;
   DTGRASP_EXPECT_THROWS_MESSAGE(ToPlannerConfig(p), BadSample, "PlanParams.angle_tolerance_deg = 200 is out of range [0, 180]");
+  p = DefaultPlanParams();
+  p.refine_top = 101;
+  DTGRASP_EXPECT_THROWS_MESSAGE(ToPlannerConfig(p), BadSample, "PlanParams.refine_top = 101 is out of range [0, 100]");
+  p.refine_top = 2;
+  p.refine_per_grasp = 0;
+  DTGRASP_EXPECT_THROWS_MESSAGE(ToPlannerConfig(p), BadSample, "PlanParams.refine_per_grasp = 0 is out of range [1, 10000]");
+  p.refine_per_grasp = 40;
+  p.refine_budget_share = 1.5;
+  DTGRASP_EXPECT_THROWS_MESSAGE(ToPlannerConfig(p), BadSample, "PlanParams.refine_budget_share = 1.5 is out of range [0, 1]");
+  p.refine_budget_share = 0.3;
+  p.refine_algorithm = static_cast<dtgrasp_msg_RefineAlgorithm>(4);
+  DTGRASP_EXPECT_THROWS_MESSAGE(ToPlannerConfig(p), BadSample, "PlanParams.refine_algorithm = 4 is not one of the 4 enumerators");
+}
+
+// A publisher of the PlanParams before refinement sends zeros for its fields: no
+// refinement, and the zeros of the fields refinement alone reads are not an error.
+TEST(PlanParamsTest, ZeroRefinementFieldsOfAnOlderPublisherMeanNoRefinement) {
+  dtgrasp_msg_PlanParams p = DefaultPlanParams();
+  p.refine_top = 0;
+  p.refine_per_grasp = 0;
+  p.refine_budget_share = 0;
+  p.refine_algorithm = static_cast<dtgrasp_msg_RefineAlgorithm>(0);
+  const planner::PlannerConfig c = ToPlannerConfig(p);
+  EXPECT_EQ(c.refine.top, 0);
+  EXPECT_EQ(c.refine.per_grasp, planner::RefineConfig{}.per_grasp);
 }
 
 Job BoxJob() {
@@ -281,6 +314,8 @@ struct BoxPlan {
     config.mode = planner::Mode::kLevel;
     config.level = 1;
     config.threads = 1;
+    config.refine.top = 2;  // refined grasps and refinement's counters to carry
+    config.refine.per_grasp = 10;
     result = planner::Plan(*model, tree, config);
   }
   superquadric::DecompositionTree tree;
@@ -352,7 +387,7 @@ TEST(TreeTest, BadTreesAreRefusedNamingTheField) {
 }
 
 TEST(WorkTest, AssignmentsWorkerStatusAndRoundsRoundTrip) {
-  WorkAssignment w{"w1", "job-5", 1, 1, 77, 2, 30000, {}};
+  WorkAssignment w{"w1", "job-5", 1, 1, 77, 2, 30000, {}, {}};
   for (const planner::Evaluation& e : Box().result.evaluations) w.candidates.push_back(e.candidate);
   const WorkAssignmentOut out(w);
   const WorkAssignment back = DecodeWorkAssignment(out.sample());
@@ -408,12 +443,70 @@ TEST(WorkTest, AssignmentsWorkerStatusAndRoundsRoundTrip) {
   EXPECT_EQ(rback.generated_ahead, 7u);
 }
 
+// A refinement batch: its tasks (the grasps' candidates and start results, bit for bit)
+// out, and their refinements back; a refined candidate keeps its mark.
+TEST(WorkTest, RefinementBatchesAndTheirRefinementsRoundTripBitForBit) {
+  const BoxPlan& box = Box();
+  const std::vector<planner::RefineTask> tasks = planner::RefineTasks(box.result, box.config);
+  ASSERT_EQ(tasks.size(), 2u);
+  WorkAssignment w{"w1", "job-5", 2, 0, 78, 1, 30000, {}, tasks};
+  const WorkAssignmentOut out(w);
+  const WorkAssignment back = DecodeWorkAssignment(out.sample());
+  EXPECT_TRUE(back.candidates.empty());
+  ASSERT_EQ(back.refinements.size(), tasks.size());
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    EXPECT_EQ(back.refinements[i].grasp, tasks[i].grasp);
+    EXPECT_EQ(back.refinements[i].budget, tasks[i].budget);
+    ExpectSame(back.refinements[i].candidate, tasks[i].candidate);
+    ExpectSame(back.refinements[i].start, tasks[i].start);
+  }
+  dtgrasp_msg_WorkAssignment bad = out.sample();
+  std::vector<dtgrasp_msg_RefineItem> items(bad.refinements._buffer, bad.refinements._buffer + bad.refinements._length);
+  items[1].budget = 0;
+  bad.refinements = transport::Borrow<dds_sequence_dtgrasp_msg_RefineItem>(items);
+  DTGRASP_EXPECT_THROWS_MESSAGE(DecodeWorkAssignment(bad), BadSample,
+                                "WorkAssignment.refinements[1].budget = 0 is out of range [1, 10000]");
+  bad.refinements._length = 0;
+  DTGRASP_EXPECT_THROWS_MESSAGE(DecodeWorkAssignment(bad), BadSample, "WorkAssignment has no candidate and no refinement");
+  WorkAssignment both = w;
+  both.candidates.push_back(tasks[0].candidate);
+  DTGRASP_EXPECT_THROWS_MESSAGE(DecodeWorkAssignment(WorkAssignmentOut(both).sample()), BadSample,
+                                "WorkAssignment has both candidates and refinements");
+
+  SimResults r{"job-5", "w1", 78, 1, 2, {}, 0.5, {}};
+  for (const planner::RefineTask& t : tasks) {
+    sim::SimData data(*box.model);
+    r.refinements.push_back({t.grasp, planner::RunRefineTask(*box.model, data, t, box.config)});
+  }
+  ASSERT_TRUE(std::any_of(r.refinements.begin(), r.refinements.end(),
+                          [](const pipeline::RefineResult& x) { return x.refinement.improved; }));
+  const SimResultsOut rout(r);
+  const SimResults rback = DecodeSimResults(rout.sample());
+  EXPECT_TRUE(rback.results.empty());
+  ASSERT_EQ(rback.refinements.size(), r.refinements.size());
+  for (std::size_t i = 0; i < r.refinements.size(); ++i) {
+    const planner::Refinement &a = r.refinements[i].refinement, &b = rback.refinements[i].refinement;
+    EXPECT_EQ(rback.refinements[i].grasp, r.refinements[i].grasp);
+    EXPECT_EQ(b.improved, a.improved);
+    EXPECT_EQ(b.simulations, a.simulations);
+    EXPECT_EQ(b.candidate.refined, a.improved);
+    ExpectSame(b.candidate, a.candidate);
+    ExpectSame(b.result, a.result);
+  }
+  dtgrasp_msg_SimResults rbad = rout.sample();
+  std::vector<dtgrasp_msg_RefinedGrasp> refined(rbad.refinements._buffer,
+                                                rbad.refinements._buffer + rbad.refinements._length);
+  for (dtgrasp_msg_RefinedGrasp& g : refined) g.candidate.refined = false;
+  rbad.refinements = transport::Borrow<dds_sequence_dtgrasp_msg_RefinedGrasp>(refined);
+  EXPECT_THROW(DecodeSimResults(rbad), BadSample);
+}
+
 TEST(ResultsTest, RealSimulationResultsRoundTripBitForBit) {
   const auto& evaluations = Box().result.evaluations;
   std::size_t with_contacts = 0;
   for (const auto& e : evaluations) with_contacts += e.result.contacts.empty() ? 0 : 1;
   ASSERT_GT(with_contacts, 0u) << "the plan has no grasp with contacts to test on";
-  SimResults r{"job-6", "w2", 5, 1, 1, evaluations, 1.5};
+  SimResults r{"job-6", "w2", 5, 1, 1, evaluations, 1.5, {}};
   const SimResultsOut out(r);
   const SimResults back = DecodeSimResults(out.sample());
   EXPECT_EQ(back.worker_id, "w2");
@@ -428,6 +521,10 @@ TEST(ResultsTest, RealSimulationResultsRoundTripBitForBit) {
 TEST(ResultsTest, GraspSetRoundTripsBitForBit) {
   const planner::PlanResult& plan = Box().result;
   ASSERT_FALSE(plan.grasps.empty());
+  ASSERT_GT(plan.stats.refined_improved, 0u);
+  ASSERT_TRUE(std::any_of(plan.grasps.begin(), plan.grasps.end(),
+                          [](const planner::Grasp& x) { return x.candidate.refined; }))
+      << "the plan has no refined grasp to test on";
   GraspSet g{"job-7", JobState::kDone, "", plan.stats, "hash", plan.grasps, "/var/dtgrasp/job-7", 3};
   const GraspSetOut out(g);
   const GraspSet back = DecodeGraspSet(out.sample());

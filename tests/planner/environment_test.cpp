@@ -240,10 +240,18 @@ TEST_F(PlanningWithObstacles, RefinementStaysInTheObstaclesRegionAndIsCulled) {
   const double extreme[kRefineVariables] = {b, b, b, 0, 0, 0, 0};
   const double radius = hand_->reach() + hand_->settings().max_travel;
   std::size_t outside_tight = 0;
+  // So is every one a sim worker's RefineRegion of the task's candidate holds, tilted too.
+  const double tilted[kRefineVariables] = {b, -b, b, b, b, -b, b};
   for (const Candidate& c : NodeCandidates(*tree_, nodes, hand_->settings(), config.candidates)) {
     const Candidate moved = RefinedCandidate(c, extreme, config.refine, *hand_);
     EXPECT_TRUE(config.simulation.obstacles->Covers(moved.X_OH.translation(), radius)) << c.id.ToString();
     outside_tight += tight.simulation.obstacles->Covers(moved.X_OH.translation(), radius) ? 0 : 1;
+    const Eigen::AlignedBox3d region = RefineRegion(*hand_, c, config);
+    for (const double* x : {extreme, tilted}) {
+      const Eigen::AlignedBox3d reach =
+          ReachRegion(*hand_, RefinedCandidate(c, x, config.refine, *hand_).X_OH.translation(), config);
+      EXPECT_TRUE(region.contains(reach)) << c.id.ToString();
+    }
   }
   EXPECT_GT(outside_tight, 0u);
 }

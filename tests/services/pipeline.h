@@ -248,6 +248,9 @@ inline void ExpectEqualsPlan(const messages::GraspSet& set, const std::string& o
   EXPECT_EQ(set.stats.distinct, plan.stats.distinct);
   EXPECT_EQ(set.stats.best_epsilon, plan.stats.best_epsilon);
   EXPECT_EQ(set.stats.greedy_stopped, plan.stats.greedy_stopped);
+  EXPECT_EQ(set.stats.refined, plan.stats.refined);
+  EXPECT_EQ(set.stats.refined_improved, plan.stats.refined_improved);
+  EXPECT_EQ(set.stats.refinement_simulations, plan.stats.refinement_simulations);
   ASSERT_EQ(set.grasps.size(), plan.grasps.size());
   for (std::size_t k = 0; k < plan.grasps.size(); ++k) {
     const planner::Grasp &a = set.grasps[k], &b = plan.grasps[k];
@@ -256,6 +259,7 @@ inline void ExpectEqualsPlan(const messages::GraspSet& set, const std::string& o
     EXPECT_EQ(a.volume, b.volume) << k;
     EXPECT_EQ(a.cluster_size, b.cluster_size) << k;
     EXPECT_EQ(a.candidate.X_OH.matrix(), b.candidate.X_OH.matrix()) << k;
+    EXPECT_EQ(a.candidate.refined, b.candidate.refined) << k;
     EXPECT_EQ(a.result.X_OH.matrix(), b.result.X_OH.matrix()) << k;
     EXPECT_EQ(a.result.joint_values, b.result.joint_values) << k;
     EXPECT_EQ(a.result.contacts.size(), b.result.contacts.size()) << k;

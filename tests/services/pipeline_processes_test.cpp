@@ -65,6 +65,19 @@ TEST_F(PipelineProcessesTest, GraspSetEqualsPlanWithOneTwoAndThreeWorkers) {
         ExpectEqualsPlan(*set, object, config);
       }
     }
+    // Refinement: its tasks go to the workers as one more round, one task a batch.
+    const std::string id = "mug-refine-" + std::to_string(workers);
+    SCOPED_TRACE(id);
+    planner::PlannerConfig config = Config(planner::Mode::kFull);
+    config.refine.top = 4;
+    config.refine.per_grasp = 15;
+    client_->Submit(MakeJob(id, "mug", config));
+    std::string failure;
+    const auto set = client_->Wait(id, &failure);
+    ASSERT_TRUE(set) << failure;
+    EXPECT_EQ(set->stats.refined, 4u);
+    EXPECT_GT(set->stats.refined_improved, 0u);
+    ExpectEqualsPlan(*set, "mug", config);
   }
   // Every worker took work.
   const auto counts = client_->WorkerCounts();
