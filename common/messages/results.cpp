@@ -146,6 +146,9 @@ SimResults DecodeSimResults(const dtgrasp_msg_SimResults& s) {
                          Decode(s.results._buffer[i].result, field + ".result")});
   }
   r.evaluation_seconds = Finite(s.evaluation_seconds, "SimResults.evaluation_seconds");
+  if (s.results._length > 0 && s.refinements._length > 0) {
+    throw BadSample("SimResults has both results and refinements");
+  }
   for (std::uint32_t i = 0; i < s.refinements._length; ++i) {
     const dtgrasp_msg_RefinedGrasp& o = s.refinements._buffer[i];
     const std::string field = At("SimResults.refinements", i);

@@ -71,8 +71,8 @@ class SimResultsOut {
   dtgrasp_msg_SimResults sample_{};
 };
 
-/// Throws BadSample (empty ids, a bad candidate or result; an improved refinement whose
-/// candidate is not marked refined).
+/// Throws BadSample (empty ids, a bad candidate or result; both results and
+/// refinements; an improved refinement whose candidate is not marked refined).
 SimResults DecodeSimResults(const dtgrasp_msg_SimResults& sample);
 
 struct GraspSet {

@@ -98,7 +98,12 @@ WorkAssignment DecodeWorkAssignment(const dtgrasp_msg_WorkAssignment& s) {
     t.grasp = r.grasp;
     t.candidate = Decode(r.candidate, field + ".candidate");
     t.start = Decode(r.start, field + ".start");
-    t.budget = static_cast<std::size_t>(internal::InRange(r.budget, math::kRefinePerGraspRange, field + ".budget"));
+    // 0 when a total budget left the task nothing (planner::RefineTasks).
+    if (r.budget > math::kRefinePerGraspRange.max) {
+      const math::Range range{0, math::kRefinePerGraspRange.max};
+      internal::Bad(field + ".budget", r.budget, "is out of range " + range.ToString());
+    }
+    t.budget = r.budget;
     w.refinements.push_back(std::move(t));
   }
   return w;

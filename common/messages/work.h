@@ -50,8 +50,7 @@ class WorkAssignmentOut {
 };
 
 /// Throws BadSample (empty ids, round 0, a bad candidate or start; neither candidates nor
-/// refinements, or both; a refinement's budget out of math::kRefinePerGraspRange
-/// ([1, 10000]).
+/// refinements, or both; a refinement's budget over 10000, refine_per_grasp's most).
 WorkAssignment DecodeWorkAssignment(const dtgrasp_msg_WorkAssignment& sample);
 
 enum class WorkerState { kStarting, kIdle, kBusy, kStopping };

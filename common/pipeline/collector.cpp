@@ -43,12 +43,12 @@ std::size_t Collector::OnResults(const std::string& id, int round, const std::ve
   return added;
 }
 
-std::size_t Collector::OnRefinements(const std::string& id, const std::vector<RefineResult>& refinements) {
+std::size_t Collector::OnRefinements(const std::string& id, int round, const std::vector<RefineResult>& refinements) {
   const auto it = jobs_.find(id);
   if (it == jobs_.end()) return 0;
   std::size_t added = 0;
   for (const RefineResult& r : refinements) {
-    if (!it->second.refinements.emplace(r.grasp, r.refinement).second) continue;
+    if (!it->second.refinements.emplace(std::make_pair(round, r.grasp), r.refinement).second) continue;
     it->second.refinement_simulations += r.refinement.simulations;
     ++added;
   }
@@ -69,10 +69,11 @@ std::size_t Collector::Missing(const Job& job) {
     const std::size_t due = job.report->rounds[r].simulated;
     if (in < due) missing += due - in;
   }
-  if (job.report->complete) {  // the tasks' refinements: grasps 0 .. refine_tasks - 1
-    const auto in = static_cast<std::size_t>(
-        std::distance(job.refinements.begin(), job.refinements.lower_bound(job.report->refine_tasks)));
-    missing += job.report->refine_tasks - in;
+  if (job.report->complete) {  // the tasks' refinements: grasps 0 .. refine_tasks - 1 of its round
+    const int round = job.report->planned_rounds + 1;
+    const auto first = job.refinements.lower_bound({round, 0});
+    const auto end = job.refinements.lower_bound({round, job.report->refine_tasks});
+    missing += job.report->refine_tasks - static_cast<std::size_t>(std::distance(first, end));
   }
   return missing;
 }
@@ -118,12 +119,17 @@ planner::PlanResult Collector::Finish(const std::string& id) const {
   std::vector<planner::Refinement> refined;
   refined.reserve(tasks.size());
   for (const planner::RefineTask& t : tasks) {
-    const auto r = job.refinements.find(t.grasp);
+    const auto r = job.refinements.find({report.planned_rounds + 1, t.grasp});
     if (r == job.refinements.end()) throw std::logic_error("Collector::Finish: the refinement of a grasp is missing");
     if (r->second.candidate.id != t.candidate.id) {
       throw std::runtime_error("the refinement of grasp " + std::to_string(t.grasp) + " is of candidate " +
                                r->second.candidate.id.ToString() + ", the ranker's grasp is " +
                                t.candidate.id.ToString());
+    }
+    if (r->second.simulations > t.budget) {
+      throw std::runtime_error("the refinement of grasp " + std::to_string(t.grasp) + " spent " +
+                               std::to_string(r->second.simulations) + " simulations, the ranker's task has " +
+                               std::to_string(t.budget));
     }
     refined.push_back(r->second);
   }

@@ -51,9 +51,11 @@ class Collector {
   /// Adds results of round `round` (1-based); returns how many were new. Results for an
   /// unknown job are dropped (0).
   std::size_t OnResults(const std::string& job, int round, const std::vector<planner::Evaluation>& results);
-  /// Adds refinements (a batch of the refinement round); returns how many were new (by
-  /// grasp: a duplicate is dropped). Refinements for an unknown job are dropped (0).
-  std::size_t OnRefinements(const std::string& job, const std::vector<RefineResult>& refinements);
+  /// Adds refinements of round `round` (a batch of the refinement round); returns how
+  /// many were new (by round and grasp: a duplicate is dropped). Refinements for an
+  /// unknown job are dropped (0). Only those of round planned_rounds + 1 of the report
+  /// count.
+  std::size_t OnRefinements(const std::string& job, int round, const std::vector<RefineResult>& refinements);
   /// The candidates service's latest report for the job (replaces the previous one).
   void OnReport(const PlanRounds& report);
 
@@ -65,7 +67,7 @@ class Collector {
   /// the refinements merged (no volumes: planner::AddVolumes). Throws std::logic_error
   /// unless Progress(job)->ready; std::runtime_error when the refinements do not fit the
   /// ranking (another count of tasks than the report's, a refinement of another
-  /// candidate than its task's): the services disagree.
+  /// candidate than its task's or over its budget): the services disagree.
   planner::PlanResult Finish(const std::string& job) const;
 
  private:
@@ -73,7 +75,7 @@ class Collector {
     planner::PlannerConfig config;
     std::map<std::pair<int, planner::CandidateId>, planner::Evaluation> results;
     std::vector<std::size_t> per_round;  // results in, by round - 1
-    std::map<std::size_t, planner::Refinement> refinements;  // by grasp
+    std::map<std::pair<int, std::size_t>, planner::Refinement> refinements;  // by (round, grasp)
     std::size_t refinement_simulations = 0;
     std::size_t stable = 0;              // of the results, force closure with ε >= threshold
     double best_epsilon = 0.0;           // over the force-closure results

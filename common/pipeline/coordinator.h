@@ -23,8 +23,8 @@
 // Plan do) and planner::RefineTasks made of them: one more dispatcher round, numbered
 // planned_rounds + 1, of one item a task, one item a batch (a task is a local search of
 // up to per_grasp simulations, one after the other: it cannot be split, and one batch
-// each spreads the tasks over the workers), whose deadline counts each item as its
-// budget. A worker runs a task with planner::RunRefineTask; the job is complete when
+// each spreads the tasks over the workers), whose deadline counts each item as the
+// largest task budget. A worker runs a task with planner::RunRefineTask; the job is complete when
 // every task has its refinement. The ranker makes the same tasks from the same ranking
 // and merges the refinements (planner::MergeRefinements): Plan's result again.
 //

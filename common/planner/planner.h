@@ -311,9 +311,11 @@ std::vector<std::size_t> Rank(const std::vector<Evaluation>& evaluations);
 
 // --- The stages -----------------------------------------------------------------------
 // Plan runs exactly these stages in one process; the distributed pipeline runs the same
-// ones in its services (candidates: Planning; sim-worker: EvaluateCandidate; ranker:
-// SumRounds and RankAndCluster, then AddVolumes). So a distributed plan equals Plan's
-// result by construction, whatever computed each evaluation and in whichever order.
+// ones in its services (candidates: Planning with RoundsConfig, and with refinement
+// RankAndCluster and RefineTasks once the rounds are done; sim-worker: EvaluateCandidate
+// and RunRefineTask; ranker: SumRounds and RankAndCluster, RefineTasks and
+// MergeRefinements, then AddVolumes). So a distributed plan equals Plan's result by
+// construction, whatever computed each evaluation and in whichever order.
 
 /// One planning round ready to simulate.
 struct Round {

@@ -187,7 +187,7 @@ class Ranker {
           const messages::SimResults r = messages::DecodeSimResults(loan[i]);
           if (jobs_.count(r.job_id) == 0) continue;
           collector_.OnResults(r.job_id, r.round, r.results);
-          collector_.OnRefinements(r.job_id, r.refinements);
+          collector_.OnRefinements(r.job_id, r.round, r.refinements);
           jobs_[r.job_id].evaluation_seconds += r.evaluation_seconds;
         } catch (const std::exception& e) {
           service::Log(kName, std::string(transport::GetString(loan[i].job_id)), std::string("results ignored: ") + e.what());
@@ -233,8 +233,8 @@ class Ranker {
       Job& job = jobs_.at(id);
       const std::size_t missing = collector_.Progress(id)->missing;
       if (job.replays >= kMaxReplays) {
-        Fail(id, std::to_string(missing) + " results of completed rounds never reached the ranker, also after " +
-                     std::to_string(kMaxReplays) + " replays: submit the job again");
+        Fail(id, std::to_string(missing) + " results of completed rounds or refinements never reached the ranker, "
+                 "also after " + std::to_string(kMaxReplays) + " replays: submit the job again");
         continue;
       }
       ++job.replays;
@@ -244,7 +244,8 @@ class Ranker {
       messages::JobControl replay;
       replay.job_id = id;
       replay.command = messages::JobCommand::kReplay;
-      replay.reason = std::to_string(missing) + " results of completed rounds never reached the ranker (restarted?)";
+      replay.reason =
+          std::to_string(missing) + " results of completed rounds or refinements never reached the ranker (restarted?)";
       replay.stamp_us = service::NowMicros();
       control_.Write(messages::Encode(replay));
       service::Log(kName, id, "asked a replay: " + replay.reason);

@@ -6,9 +6,9 @@
 // evaluates each batch with planner::EvaluateCandidate on the original mesh (one model
 // per job; a batch's candidates on --threads threads, each with its own SimData, the
 // results the same for any number) and publishes the SimResults. A batch of the
-// refinement round carries refinement tasks instead: each is run with
-// planner::RunRefineTask (one task a thread: a task's simulations follow one another),
-// and the refinements published. Announces
+// refinement round carries a refinement task instead, run with planner::RunRefineTask;
+// a task's simulations follow one another, so the job's refinement batches held at once
+// run side by side, one a thread (as many as --threads). Announces
 // itself on WorkerStatus about every 250 ms (slots = batches it holds at once) and
 // disposes its status on a clean exit. A candidate whose simulation throws (a request
 // the hand cannot do) fails the job with a JobStatus naming it. A job that names an
@@ -159,9 +159,23 @@ class SimWorker {
         }
         continue;
       }
-      const Queued batch = std::move(*it);
+      std::vector<messages::WorkAssignment> batches;
+      batches.push_back(std::move(it->work));
       queue_.erase(it);
-      Run(batch.work, job->second);
+      if (!batches.front().refinements.empty()) {
+        // A refinement batch holds one task, a search whose simulations follow one another:
+        // the job's other refinement batches held here run beside it, one a thread.
+        const auto threads = static_cast<std::size_t>(options_.threads);
+        for (auto q = queue_.begin(); q != queue_.end() && batches.size() < threads;) {
+          if (q->work.job_id == batches.front().job_id && !q->work.refinements.empty()) {
+            batches.push_back(std::move(q->work));
+            q = queue_.erase(q);
+          } else {
+            ++q;
+          }
+        }
+      }
+      Run(batches, job->second);
       return true;
     }
     return false;
@@ -244,55 +258,75 @@ class SimWorker {
     return hand;
   }
 
-  void Run(const messages::WorkAssignment& work, const messages::Job& job) {
-    status_.job_id = work.job_id;
+  // Runs batches of one job: one batch of candidates, or refinement batches (one task
+  // each), whose tasks run side by side, one a thread. Publishes each batch's results.
+  void Run(const std::vector<messages::WorkAssignment>& works, const messages::Job& job) {
+    const std::string& id = works.front().job_id;
+    status_.job_id = id;
     const auto t0 = Clock::now();
-    messages::SimResults out;
-    out.job_id = work.job_id;
-    out.worker_id = options_.id;
-    out.batch_id = work.batch_id;
-    out.epoch = work.epoch;
-    out.round = work.round;
+    std::vector<messages::SimResults> outs(works.size());
+    std::vector<std::pair<std::size_t, std::size_t>> tasks;  // (batch, task) of every refinement
+    for (std::size_t b = 0; b < works.size(); ++b) {
+      messages::SimResults& out = outs[b];
+      out.job_id = id;
+      out.worker_id = options_.id;
+      out.batch_id = works[b].batch_id;
+      out.epoch = works[b].epoch;
+      out.round = works[b].round;
+      out.refinements.resize(works[b].refinements.size());
+      for (std::size_t t = 0; t < works[b].refinements.size(); ++t) tasks.emplace_back(b, t);
+    }
+    std::size_t batch = 0;  // the batch being run, for the failure message
     try {
-      if (model_.job != work.job_id) {
+      if (model_.job != id) {
         model_.Clear();  // free the previous job's model first
         model_.model = std::make_unique<sim::SimModel>(Hand(job.hand), job.mesh);
         model_.pool = std::make_unique<planner::internal::WorkerPool>(*model_.model, options_.threads);
         model_.config = job.config;
-        model_.job = work.job_id;
-        service::Log(kName, work.job_id, "model built: " + std::to_string(job.mesh.triangles.size()) + " triangles");
+        model_.job = id;
+        service::Log(kName, id, "model built: " + std::to_string(job.mesh.triangles.size()) + " triangles");
       }
-      if (!job.environment_id.empty()) UseEnvironmentFor(work, job);
-      std::vector<sim::EvalResult> results(work.candidates.size());
-      model_.pool->Run(results.size(), [&](sim::SimData& data, std::size_t i) {
-        results[i] = planner::EvaluateCandidate(*model_.model, data, work.candidates[i], model_.config);
-      });
-      out.results.reserve(results.size());
-      for (std::size_t i = 0; i < results.size(); ++i) out.results.push_back({work.candidates[i], std::move(results[i])});
-      out.refinements.resize(work.refinements.size());
-      model_.pool->Run(work.refinements.size(), [&](sim::SimData& data, std::size_t i) {
-        const planner::RefineTask& task = work.refinements[i];
-        out.refinements[i] = {task.grasp, planner::RunRefineTask(*model_.model, data, task, model_.config)};
+      for (batch = 0; batch < works.size(); ++batch) {
+        const messages::WorkAssignment& work = works[batch];
+        if (!job.environment_id.empty()) UseEnvironmentFor(work, job);
+        std::vector<sim::EvalResult> results(work.candidates.size());
+        model_.pool->Run(results.size(), [&](sim::SimData& data, std::size_t i) {
+          results[i] = planner::EvaluateCandidate(*model_.model, data, work.candidates[i], model_.config);
+        });
+        outs[batch].results.reserve(results.size());
+        for (std::size_t i = 0; i < results.size(); ++i) {
+          outs[batch].results.push_back({work.candidates[i], std::move(results[i])});
+        }
+      }
+      batch = 0;
+      model_.pool->Run(tasks.size(), [&](sim::SimData& data, std::size_t i) {
+        const auto [b, t] = tasks[i];
+        const planner::RefineTask& task = works[b].refinements[t];
+        outs[b].refinements[t] = {task.grasp, planner::RunRefineTask(*model_.model, data, task, model_.config)};
       });
     } catch (const std::exception& e) {
-      const std::string message = std::string("simulation failed in batch ") + std::to_string(work.batch_id) + ": " + e.what();
-      service::Log(kName, work.job_id, message);
-      service::PublishStatus(failures_, work.job_id, messages::JobState::kFailed, message);
-      Forget(work.job_id, "it failed");
+      const std::string message =
+          std::string("simulation failed in batch ") + std::to_string(works[batch].batch_id) + ": " + e.what();
+      service::Log(kName, id, message);
+      service::PublishStatus(failures_, id, messages::JobState::kFailed, message);
+      Forget(id, "it failed");
       return;
     }
-    out.evaluation_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    try {
-      results_.Write(messages::SimResultsOut(out).sample());
-    } catch (const std::exception& e) {  // a reader that stays behind: the batch's deadline reassigns it
-      service::Log(kName, work.job_id, "results of batch " + std::to_string(work.batch_id) + " not sent: " + e.what());
-      return;
+    const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    for (messages::SimResults& out : outs) {
+      out.evaluation_seconds = seconds / static_cast<double>(outs.size());
+      try {
+        results_.Write(messages::SimResultsOut(out).sample());
+      } catch (const std::exception& e) {  // a reader that stays behind: the batch's deadline reassigns it
+        service::Log(kName, id, "results of batch " + std::to_string(out.batch_id) + " not sent: " + e.what());
+        continue;
+      }
+      std::size_t simulations = out.results.size();
+      for (const pipeline::RefineResult& r : out.refinements) simulations += r.refinement.simulations;
+      ++status_.batches_done;
+      status_.candidates_done += simulations;
+      done_.push_back({Clock::now(), simulations});
     }
-    std::size_t simulations = out.results.size();
-    for (const pipeline::RefineResult& r : out.refinements) simulations += r.refinement.simulations;
-    ++status_.batches_done;
-    status_.candidates_done += simulations;
-    done_.push_back({Clock::now(), simulations});
     if (queue_.empty()) status_.job_id.clear();
   }
 

@@ -462,10 +462,12 @@ TEST(WorkTest, RefinementBatchesAndTheirRefinementsRoundTripBitForBit) {
   }
   dtgrasp_msg_WorkAssignment bad = out.sample();
   std::vector<dtgrasp_msg_RefineItem> items(bad.refinements._buffer, bad.refinements._buffer + bad.refinements._length);
-  items[1].budget = 0;
+  items[1].budget = 0;  // a total budget that left the task nothing
   bad.refinements = transport::Borrow<dds_sequence_dtgrasp_msg_RefineItem>(items);
+  EXPECT_EQ(DecodeWorkAssignment(bad).refinements[1].budget, 0u);
+  items[1].budget = 10001;
   DTGRASP_EXPECT_THROWS_MESSAGE(DecodeWorkAssignment(bad), BadSample,
-                                "WorkAssignment.refinements[1].budget = 0 is out of range [1, 10000]");
+                                "WorkAssignment.refinements[1].budget = 10001 is out of range [0, 10000]");
   bad.refinements._length = 0;
   DTGRASP_EXPECT_THROWS_MESSAGE(DecodeWorkAssignment(bad), BadSample, "WorkAssignment has no candidate and no refinement");
   WorkAssignment both = w;
@@ -498,7 +500,11 @@ TEST(WorkTest, RefinementBatchesAndTheirRefinementsRoundTripBitForBit) {
                                                 rbad.refinements._buffer + rbad.refinements._length);
   for (dtgrasp_msg_RefinedGrasp& g : refined) g.candidate.refined = false;
   rbad.refinements = transport::Borrow<dds_sequence_dtgrasp_msg_RefinedGrasp>(refined);
-  EXPECT_THROW(DecodeSimResults(rbad), BadSample);
+  DTGRASP_EXPECT_THROWS_MESSAGE(DecodeSimResults(rbad), BadSample, "is improved but not marked refined");
+  SimResults mixed = r;
+  mixed.results.push_back(box.result.evaluations.front());
+  DTGRASP_EXPECT_THROWS_MESSAGE(DecodeSimResults(SimResultsOut(mixed).sample()), BadSample,
+                                "SimResults has both results and refinements");
 }
 
 TEST(ResultsTest, RealSimulationResultsRoundTripBitForBit) {

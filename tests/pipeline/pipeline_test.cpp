@@ -196,7 +196,7 @@ Distributed RunDistributed(const std::vector<JobUnderTest>& jobs, int workers,
         distributed.duplicates += r.duplicates;
         distributed.refinements += b.refinements.empty() ? 0 : r.new_results;
         collector.OnResults(a.job, static_cast<int>(a.round), results);
-        collector.OnRefinements(a.job, refinements);
+        collector.OnRefinements(a.job, static_cast<int>(a.round), refinements);
         if (const auto report = coordinator.Report(a.job)) collector.OnReport(*report);
       }
     }
@@ -228,6 +228,14 @@ TEST(PipelineTest, OneWorkerGivesPlansResult) {
   ExpectSameGrasps(plan, out.at(job.id));
 }
 
+// Full mode, 20 simulations in all, the best 8 of 10 distinct grasps refined: 30% of 20
+// leaves refinement 6 simulations for 8 tasks.
+planner::PlannerConfig TinyBudgetRefined() {
+  planner::PlannerConfig c = Config(planner::Mode::kFull, 20, 8);
+  c.top = 10;
+  return c;
+}
+
 TEST(PipelineTest, WorkersLostStalledDuplicatedAndLateGiveExactlyPlansResultForTwoJobsAtOnce) {
   const Scene& mug = GetScene("mug");
   const Scene& cylinder = GetScene("cylinder");
@@ -243,6 +251,8 @@ TEST(PipelineTest, WorkersLostStalledDuplicatedAndLateGiveExactlyPlansResultForT
       {"cylinder-greedy-refine", &cylinder, WithUpperLevelsMovedOff(cylinder.tree, 3),
        Config(planner::Mode::kGreedy, 0, 2)},
       {"mug-budget-refine", &mug, mug.tree, Config(planner::Mode::kFull, 200, 4)},
+      // 30% of 20 is 6 simulations for 8 grasps: two tasks get nothing
+      {"mug-tiny-budget-refine", &mug, mug.tree, TinyBudgetRefined()},
   };
   Faults faults;
   faults.kill_at = 5;
@@ -270,8 +280,12 @@ TEST(PipelineTest, WorkersLostStalledDuplicatedAndLateGiveExactlyPlansResultForT
   EXPECT_EQ(small.levels.size(), static_cast<std::size_t>(mug.tree.levels()));
   EXPECT_TRUE(std::any_of(small.levels.begin(), small.levels.end(),
                           [](const planner::LevelStats& l) { return l.simulated == 0; }));
-  // Refinement ran distributed: 3 + 2 + 4 tasks.
-  EXPECT_EQ(d.refinements, 9u);
+  // Refinement ran distributed: 3 + 2 + 4 + 8 tasks.
+  EXPECT_EQ(d.refinements, 17u);
+  const planner::PlanStats& tiny = out.at("mug-tiny-budget-refine").stats;
+  EXPECT_EQ(tiny.simulated + tiny.refinement_simulations, 20u);
+  EXPECT_EQ(tiny.refined, 8u);
+  EXPECT_LT(tiny.refinement_simulations, tiny.refined);  // some task had no simulation
   EXPECT_EQ(out.at("mug-refine").stats.refined, 3u);
   EXPECT_GT(out.at("mug-refine").stats.refined_improved, 0u);
   const planner::PlanStats& budget = out.at("mug-budget-refine").stats;
@@ -547,7 +561,7 @@ TEST(PipelineTest, CollectorIsReadyOnlyWithACompleteReportAndEveryResult) {
 // candidate than the ranker's own task fails the ranking loudly, never merges silently.
 TEST(PipelineTest, CollectorWaitsForTheReportsRefinementsAndChecksTheyFitItsRanking) {
   Collector collector;
-  planner::PlannerConfig config = Config(planner::Mode::kFull, 0, 1);
+  planner::PlannerConfig config = Config(planner::Mode::kFull, 0, 1);  // 12 simulations a grasp
   collector.StartJob("j", config);
   const planner::Evaluation e = Grasped({0, 3, 1}, 0.25);
   collector.OnResults("j", 1, {e});
@@ -555,6 +569,7 @@ TEST(PipelineTest, CollectorWaitsForTheReportsRefinementsAndChecksTheyFitItsRank
   report.job_id = "j";
   report.rounds.resize(1);
   report.rounds[0].simulated = 1;
+  report.planned_rounds = 1;  // the refinement round is 2
   report.refine_tasks = 1;
   collector.OnReport(report);
   EXPECT_FALSE(collector.Progress("j")->ready);  // the report is not complete
@@ -565,24 +580,36 @@ TEST(PipelineTest, CollectorWaitsForTheReportsRefinementsAndChecksTheyFitItsRank
   EXPECT_FALSE(collector.Progress("j")->ready);
   RefineResult stray{5, {}};  // no such task: does not count
   stray.refinement.candidate = e.candidate;
-  EXPECT_EQ(collector.OnRefinements("j", {stray}), 1u);
+  EXPECT_EQ(collector.OnRefinements("j", 2, {stray}), 1u);
+  RefineResult early{0, {}};  // of another round: does not count
+  early.refinement.candidate = e.candidate;
+  EXPECT_EQ(collector.OnRefinements("j", 1, {early}), 1u);
   EXPECT_EQ(collector.Progress("j")->missing, 1u);
   RefineResult other{0, {}};
   other.refinement.candidate.id = {0, 4, 0};
   other.refinement.simulations = 3;
-  EXPECT_EQ(collector.OnRefinements("j", {other, other}), 1u);
+  EXPECT_EQ(collector.OnRefinements("j", 2, {other, other}), 1u);
   const CollectedProgress p = *collector.Progress("j");
   EXPECT_TRUE(p.ready);
-  EXPECT_EQ(p.refinement_simulations, 3u + 0u);
+  EXPECT_EQ(p.refinement_simulations, 3u);
   DTGRASP_EXPECT_THROWS_MESSAGE(collector.Finish("j"), std::runtime_error,
                                 "the refinement of grasp 0 is of candidate 0/4/0, the ranker's grasp is 0/3/1");
-  report.refine_tasks = 2;
-  collector.OnReport(report);
-  collector.OnRefinements("j", {RefineResult{1, {}}});
-  DTGRASP_EXPECT_THROWS_MESSAGE(collector.Finish("j"), std::runtime_error,
-                                "the candidates service refined 2 grasps, the ranker's ranking has 1 to refine");
   collector.Reset("j");
   EXPECT_EQ(collector.Progress("j")->refined, 0u);
+  collector.OnResults("j", 1, {e});
+  collector.OnReport(report);
+  RefineResult spendthrift{0, {}};
+  spendthrift.refinement.candidate = e.candidate;
+  spendthrift.refinement.simulations = 13;
+  collector.OnRefinements("j", 2, {spendthrift});
+  ASSERT_TRUE(collector.Progress("j")->ready);
+  DTGRASP_EXPECT_THROWS_MESSAGE(collector.Finish("j"), std::runtime_error,
+                                "the refinement of grasp 0 spent 13 simulations, the ranker's task has 12");
+  report.refine_tasks = 2;
+  collector.OnReport(report);
+  collector.OnRefinements("j", 2, {RefineResult{1, {}}});
+  DTGRASP_EXPECT_THROWS_MESSAGE(collector.Finish("j"), std::runtime_error,
+                                "the candidates service refined 2 grasps, the ranker's ranking has 1 to refine");
 }
 
 }  // namespace
