@@ -281,6 +281,9 @@ JobStatusOut::JobStatusOut(const JobStatus& s) {
   sample_.rate = s.rate;
   SetString(sample_.message, s.message, "JobStatus.message");
   sample_.stamp_us = s.stamp_us;
+  sample_.refine_tasks = static_cast<std::uint32_t>(s.refine_tasks);
+  sample_.refined = static_cast<std::uint32_t>(s.refined);
+  sample_.refinement_simulations = static_cast<std::uint32_t>(s.refinement_simulations);
 }
 
 bool Final(JobState state) {
@@ -310,6 +313,9 @@ JobStatus DecodeJobStatus(const dtgrasp_msg_JobStatus& m) {
   s.rate = Finite(m.rate, "JobStatus.rate");
   s.message = internal::String(m.message, "JobStatus.message", false);
   s.stamp_us = m.stamp_us;
+  s.refine_tasks = m.refine_tasks;
+  s.refined = m.refined;
+  s.refinement_simulations = m.refinement_simulations;
   return s;
 }
 

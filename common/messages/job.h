@@ -105,6 +105,10 @@ struct JobStatus {
   double rate = 0.0;  ///< simulations per second
   std::string message;
   std::int64_t stamp_us = 0;
+  /// Refinement's progress once the rounds are done: tasks, refined, simulations.
+  std::size_t refine_tasks = 0;
+  std::size_t refined = 0;
+  std::size_t refinement_simulations = 0;
 };
 
 /// The rule of idl/job.idl for a job's statuses from several writers: `a` replaces `b`

@@ -175,6 +175,11 @@ double EtaSeconds(const messages::JobStatus& s) {
 std::string ProgressLine(const messages::JobStatus& s) {
   std::string out(messages::ToString(s.state));
   if (s.state != messages::JobState::kSimulating || s.level == 0) return out;
+  if (s.refine_tasks > 0) {
+    return out + ", refining the best grasps: " + std::to_string(s.refined) + "/" + std::to_string(s.refine_tasks) +
+           " refined in " + std::to_string(s.refinement_simulations) + " simulations, best ε " +
+           Fixed(s.best_quality, 3) + ", " + Fixed(s.rate, 0) + " sim/s";
+  }
   std::size_t done = s.candidates_simulated, total = s.candidates_generated;
   if (!s.levels.empty() && s.levels.back().level == s.level) {
     done = s.levels.back().simulated;

@@ -285,6 +285,9 @@ class Ranker {
     const std::size_t simulations = progress.results + progress.refinement_simulations;
     s.rate = job.evaluation_seconds > 0 ? static_cast<double>(simulations) / job.evaluation_seconds : 0.0;
     if (r.current.round == 0 && r.refine_tasks > 0) {
+      s.refine_tasks = r.refine_tasks;
+      s.refined = progress.refined;
+      s.refinement_simulations = progress.refinement_simulations;
       s.message = "refining: " + std::to_string(progress.refined) + "/" + std::to_string(r.refine_tasks) +
                   " grasps, " + std::to_string(progress.refinement_simulations) + " simulations";
     } else {

@@ -164,6 +164,12 @@ TEST(ViewsTest, TablesAndJson) {
 
 TEST(ViewsTest, ProgressLine) {
   EXPECT_EQ(ProgressLine(Simulating("j")), "simulating level 2 (2/6): 200/1200 candidates, best ε 0.235, 10 sim/s");
+  messages::JobStatus refining = Simulating("j");
+  refining.refine_tasks = 10;
+  refining.refined = 3;
+  refining.refinement_simulations = 117;
+  EXPECT_EQ(ProgressLine(refining),
+            "simulating, refining the best grasps: 3/10 refined in 117 simulations, best ε 0.235, 10 sim/s");
   messages::JobStatus s;
   s.state = messages::JobState::kDecomposing;
   EXPECT_EQ(ProgressLine(s), "decomposing");

@@ -263,6 +263,9 @@ TEST(JobStatusTest, RoundTripsAndTheHighestStateWins) {
   s.rate = 33.3;
   s.message = "level 2 of 6";
   s.stamp_us = 42;
+  s.refine_tasks = 10;
+  s.refined = 4;
+  s.refinement_simulations = 155;
   const JobStatusOut out(s);
   const JobStatus back = DecodeJobStatus(out.sample());
   EXPECT_EQ(back.job_id, s.job_id);
@@ -272,6 +275,9 @@ TEST(JobStatusTest, RoundTripsAndTheHighestStateWins) {
   EXPECT_EQ(back.levels[1].best_epsilon, 0.123456789);
   EXPECT_EQ(back.levels[0].generated, 40u);
   EXPECT_EQ(back.message, s.message);
+  EXPECT_EQ(back.refine_tasks, 10u);
+  EXPECT_EQ(back.refined, 4u);
+  EXPECT_EQ(back.refinement_simulations, 155u);
 
   JobStatus done = s, late = s;
   done.state = JobState::kDone;
