@@ -184,6 +184,10 @@ int main(int argc, char** argv) {
   p->angle_tolerance_deg = dtgrasp_msg_DEFAULT_ANGLE_TOLERANCE_DEG;
   p->joint_tolerance_deg = dtgrasp_msg_DEFAULT_JOINT_TOLERANCE_DEG;
   p->compute_volume = true;
+  p->refine_top = dtgrasp_msg_DEFAULT_REFINE_TOP; /* 0: no refinement; e.g. 10 to refine the best 10 */
+  p->refine_per_grasp = dtgrasp_msg_DEFAULT_REFINE_PER_GRASP;
+  p->refine_budget_share = dtgrasp_msg_DEFAULT_REFINE_BUDGET_SHARE;
+  p->refine_algorithm = dtgrasp_msg_REFINE_SBPLX;
   request.stamp_us = now_us();
   const dds_return_t rc = dds_write(writer, &request);
   if (rc < 0) {
