@@ -146,10 +146,19 @@ TEST_F(PipelineProcessesTest, KilledStoppedAndLateWorkersLeaveTheResultUnchanged
   EXPECT_NE(log.find("reassigned"), std::string::npos) << "no batch was reassigned";
 }
 
+// The same with refinement after the rounds: a replay or a restart plans the rounds and
+// the refinement round again.
+planner::PlannerConfig LongRefinedConfig() {
+  planner::PlannerConfig c = LongConfig();
+  c.refine.top = 5;
+  c.refine.per_grasp = 20;
+  return c;
+}
+
 TEST_F(PipelineProcessesTest, CandidatesAndDecomposerKilledAndRestartedMidJobLeaveTheResultUnchanged) {
   system_->AddWorker("w1");
   system_->AddWorker("w2");
-  const planner::PlannerConfig config = LongConfig();
+  const planner::PlannerConfig config = LongRefinedConfig();
   const std::string id = "mug-restarts";
   client_->Submit(MakeJob(id, "mug", config));
   ASSERT_TRUE(WaitForProgress(*client_, id, 300)) << "the job never got going";
@@ -164,7 +173,7 @@ TEST_F(PipelineProcessesTest, CandidatesAndDecomposerKilledAndRestartedMidJobLea
 TEST_F(PipelineProcessesTest, RankerKilledMidJobAsksAReplayAndTheResultIsUnchanged) {
   system_->AddWorker("w1");
   system_->AddWorker("w2");
-  const planner::PlannerConfig config = LongConfig();
+  const planner::PlannerConfig config = LongRefinedConfig();
   const std::string id = "mug-ranker";
   client_->Submit(MakeJob(id, "mug", config));
   ASSERT_TRUE(WaitForProgress(*client_, id, 300)) << "the job never got going";
