@@ -33,19 +33,14 @@ dtgrasp_msg_PlanMode ToMsg(planner::Mode mode) {
   return dtgrasp_msg_PLAN_GREEDY;
 }
 
-dtgrasp_msg_RefineAlgorithm ToMsg(planner::RefineAlgorithm algorithm) {
-  switch (algorithm) {
-    case planner::RefineAlgorithm::kSbplx:
-      return dtgrasp_msg_REFINE_SBPLX;
-    case planner::RefineAlgorithm::kBobyqa:
-      return dtgrasp_msg_REFINE_BOBYQA;
-    case planner::RefineAlgorithm::kCobyla:
-      return dtgrasp_msg_REFINE_COBYLA;
-    case planner::RefineAlgorithm::kNelderMead:
-      return dtgrasp_msg_REFINE_NELDERMEAD;
-  }
-  return dtgrasp_msg_REFINE_SBPLX;
-}
+// The IDL's RefineAlgorithm is planner::RefineAlgorithm in the same order (as JobState
+// and WorkerState are theirs): converted by value.
+constexpr int kRefineAlgorithms = 4;
+static_assert(dtgrasp_msg_REFINE_SBPLX == static_cast<int>(planner::RefineAlgorithm::kSbplx) &&
+              dtgrasp_msg_REFINE_BOBYQA == static_cast<int>(planner::RefineAlgorithm::kBobyqa) &&
+              dtgrasp_msg_REFINE_COBYLA == static_cast<int>(planner::RefineAlgorithm::kCobyla) &&
+              dtgrasp_msg_REFINE_NELDERMEAD == static_cast<int>(planner::RefineAlgorithm::kNelderMead) &&
+              dtgrasp_msg_REFINE_NELDERMEAD == kRefineAlgorithms - 1);
 
 }  // namespace
 
@@ -99,20 +94,8 @@ planner::PlannerConfig ToPlannerConfig(const dtgrasp_msg_PlanParams& p, std::str
     c.refine.per_grasp =
         static_cast<std::size_t>(InRange(p.refine_per_grasp, math::kRefinePerGraspRange, field("refine_per_grasp")));
     c.refine.budget_share = InRange(p.refine_budget_share, math::kRefineBudgetShareRange, field("refine_budget_share"));
-    switch (internal::Enum<dtgrasp_msg_RefineAlgorithm>(p.refine_algorithm, 4, field("refine_algorithm"))) {
-      case dtgrasp_msg_REFINE_SBPLX:
-        c.refine.algorithm = planner::RefineAlgorithm::kSbplx;
-        break;
-      case dtgrasp_msg_REFINE_BOBYQA:
-        c.refine.algorithm = planner::RefineAlgorithm::kBobyqa;
-        break;
-      case dtgrasp_msg_REFINE_COBYLA:
-        c.refine.algorithm = planner::RefineAlgorithm::kCobyla;
-        break;
-      case dtgrasp_msg_REFINE_NELDERMEAD:
-        c.refine.algorithm = planner::RefineAlgorithm::kNelderMead;
-        break;
-    }
+    c.refine.algorithm =
+        internal::Enum<planner::RefineAlgorithm>(p.refine_algorithm, kRefineAlgorithms, field("refine_algorithm"));
   }
   try {
     c.Validate();  // the cross-field rules, should the library add any
@@ -147,7 +130,7 @@ dtgrasp_msg_PlanParams ToPlanParams(const planner::PlannerConfig& c) {
   p.refine_per_grasp = static_cast<std::uint32_t>(
       std::min<std::size_t>(c.refine.per_grasp, std::numeric_limits<std::uint32_t>::max()));
   p.refine_budget_share = c.refine.budget_share;
-  p.refine_algorithm = ToMsg(c.refine.algorithm);
+  p.refine_algorithm = static_cast<dtgrasp_msg_RefineAlgorithm>(c.refine.algorithm);
   return p;
 }
 

@@ -83,7 +83,6 @@ void Coordinator::StartRefining(const std::string& id, Job& job, dispatch::Time 
   refining.tasks = planner::RefineTasks(ranked, job.config);
   if (refining.tasks.empty()) return;
   refining.round = static_cast<dispatch::RoundId>(job.planning->planned_rounds() + 1);
-  refining.results.assign(refining.tasks.size(), std::nullopt);
   refining.sent.assign(refining.tasks.size(), false);
   std::size_t weight = 1;
   for (const planner::RefineTask& t : refining.tasks) weight = std::max(weight, t.budget);
@@ -178,7 +177,7 @@ ResultsOutcome Coordinator::OnResults(const dispatch::WorkerId& worker, const st
       return out;
     }
     out.rounds_completed = job.planning->stats().levels.size() - before;
-    out.refine_tasks = job.refining && job.planning->done() && !had_refining ? job.refining->tasks.size() : 0;
+    out.refine_tasks = !had_refining && job.refining ? job.refining->tasks.size() : 0;
     out.job_complete = job.complete();
   }
   return out;
@@ -224,8 +223,7 @@ ResultsOutcome Coordinator::OnRefinements(const dispatch::WorkerId& worker, cons
                                                            static_cast<dispatch::ItemIndex>(r.grasp), now);
     switch (o.status) {
       case dispatch::ResultStatus::kNew:
-        ++out.new_results;
-        refining.results[r.grasp] = r.refinement;
+        ++out.new_results;  // the ranker keeps the refinement; here it only completes the job
         ++refining.done;
         break;
       case dispatch::ResultStatus::kDuplicate:

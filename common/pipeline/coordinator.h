@@ -184,7 +184,6 @@ class Coordinator {
   struct Refining {
     dispatch::RoundId round = 0;
     std::vector<planner::RefineTask> tasks;
-    std::vector<std::optional<planner::Refinement>> results;
     std::vector<bool> sent;
     std::size_t dispatched = 0;
     std::size_t done = 0;
