@@ -188,6 +188,8 @@ int main(int argc, char** argv) {
   p->refine_per_grasp = dtgrasp_msg_DEFAULT_REFINE_PER_GRASP;
   p->refine_budget_share = dtgrasp_msg_DEFAULT_REFINE_BUDGET_SHARE;
   p->refine_algorithm = dtgrasp_msg_REFINE_SBPLX;
+  p->has_aim = false; /* the hand's approach_aim; true and aim in [0, 1] to choose */
+  p->aim = 0.0;
   request.stamp_us = now_us();
   const dds_return_t rc = dds_write(writer, &request);
   if (rc < 0) {

@@ -31,7 +31,9 @@
 // gnuplot is installed, a PNG of the two figures next to it (<csv stem>.png).
 //
 // Usage: planner_bench [--quick] [--refine-top K] [--refine-sims N] [--refine-share S]
-//                      [--refine-algorithm sbplx|bobyqa|cobyla|neldermead] [csv_path]
+//                      [--refine-algorithm sbplx|bobyqa|cobyla|neldermead] [--spacing M]
+//                      [--objects NAME,NAME...] [csv_path]
+// (--spacing: the tree's candidate spacing, m; --objects: only these objects.)
 
 #include <algorithm>
 #include <chrono>
@@ -75,6 +77,8 @@ int g_refine_top = 10;
 std::size_t g_refine_per_grasp = 40;
 double g_refine_share = 0.3;
 std::string g_refine_algorithm = "sbplx";
+// --spacing: the tree's candidate spacing (CandidateConfig::spacing); --objects a,b: only those.
+double g_spacing = planner::CandidateConfig{}.spacing;
 
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
@@ -314,6 +318,7 @@ planner::PlannerConfig BaseConfig() {
   c.top = kTop;
   c.compute_volume = false;
   c.threads = 1;
+  c.candidates.spacing = g_spacing;
   return c;
 }
 
@@ -409,6 +414,7 @@ void Plot(const std::filesystem::path& png, const std::vector<std::string>& obje
 
 int main(int argc, char** argv) {
   bool quick = false;
+  std::string only;  // comma-separated object names, empty: all
   std::filesystem::path csv_path = "planner_bench.csv";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -422,9 +428,13 @@ int main(int argc, char** argv) {
       g_refine_share = std::atof(argv[++i]);
     else if (a == "--refine-algorithm" && i + 1 < argc)
       g_refine_algorithm = argv[++i];
+    else if (a == "--spacing" && i + 1 < argc)
+      g_spacing = std::atof(argv[++i]);
+    else if (a == "--objects" && i + 1 < argc)
+      only = argv[++i];
     else if (a == "-h" || a == "--help") {
       std::printf("usage: planner_bench [--quick] [--refine-top K] [--refine-sims N] [--refine-share S] "
-                  "[--refine-algorithm A] [csv_path (default ./planner_bench.csv)]\n");
+                  "[--refine-algorithm A] [--spacing M] [--objects NAME,NAME...] [csv_path (default ./planner_bench.csv)]\n");
       return 0;
     } else
       csv_path = a;
@@ -460,6 +470,10 @@ int main(int argc, char** argv) {
   }
   if (!quick) {
     for (bench::BenchObject& o : bench::HardObjects()) objects.push_back({o.name, std::move(o.mesh)});
+  }
+  if (!only.empty()) {
+    const std::string list = "," + only + ",";
+    std::erase_if(objects, [&](const Object& o) { return list.find("," + o.name + ",") == std::string::npos; });
   }
   const std::vector<long> budgets = quick ? std::vector<long>{100, 300} : std::vector<long>{100, 300, 1000};
   const std::size_t max_budget = static_cast<std::size_t>(budgets.back());

@@ -119,6 +119,7 @@ GraspPlan ToProto(const sim::SimModel& model, const superquadric::DecompositionT
   p->set_top(static_cast<std::uint32_t>(config.top));
   p->set_spacing(config.candidates.spacing);
   p->set_standoff(config.candidates.standoff);
+  p->set_aim(config.candidates.aim.value_or(model.hand().settings().approach_aim));
   p->set_spread(config.candidates.spread.value_or(model.hand().settings().spread_preset));
   p->set_mu(config.simulation.mu);
   p->set_distinct_position_tolerance(config.distinct.position_tolerance);

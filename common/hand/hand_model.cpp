@@ -304,6 +304,7 @@ class HandLoader {
     s.contact_threshold = NumberOr(root, "contact_threshold", s.contact_threshold, 0.0, 0.005, true);
     s.contact_merge_distance = NumberOr(root, "contact_merge_distance", s.contact_merge_distance, 0.0, 0.05, false);
     s.tcp_depth = NumberOr(root, "tcp_depth", s.tcp_depth, 0.0, 1.0, false);
+    s.approach_aim = NumberOr(root, "approach_aim", s.approach_aim, 0.0, 1.0, false);
 
     std::vector<int> owner(m.joints_.size(), -1);  // DOF using each joint (-2 = spread)
     if (const YAML::Node spread = root["spread"]) {

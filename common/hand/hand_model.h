@@ -100,6 +100,12 @@ struct GraspSettings {
   /// centre point between the jaws for a parallel gripper, whose fingers stand that far
   /// ahead of its frame.
   double tcp_depth = 0.0;
+  /// How far the planner's candidates turn their approach from the inward normal toward
+  /// the object's centroid, [0, 1] (planner::CandidateConfig::aim, which overrides it): 0
+  /// the paper's normal approach (the default, and the Franka's: a parallel gripper's
+  /// jaws close across the faces it approaches square-on); the Barrett's 0.5 (a hand that
+  /// wraps its fingers around the object).
+  double approach_aim = 0.0;
 };
 
 /// Per-evaluation state of a hand (docs/conventions.md §6): joint values and which joints

@@ -62,6 +62,10 @@ inline constexpr Range kSpacingRange{0, kInf, true, true};
 /// Start distance of the hand off the superquadric surface, m
 /// (planner::CandidateConfig::standoff; IDL PlanParams.standoff).
 inline constexpr Range kStandoffRange{0, 1};
+/// How far a candidate's approach turns from the inward normal toward the object's
+/// centroid (planner::CandidateConfig::aim; IDL PlanParams.aim): 0 the normal, 1 the
+/// centroid.
+inline constexpr Range kAimRange{0, 1};
 /// Surface points sampled for the decomposition
 /// (superquadric::DecompositionConfig::sample_points; IDL PlanParams.sample_points).
 inline constexpr Range kSamplePointsRange{100, 1e6};

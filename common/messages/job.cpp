@@ -80,6 +80,11 @@ planner::PlannerConfig ToPlannerConfig(const dtgrasp_msg_PlanParams& p, std::str
   } else if (p.spread != 0.0) {
     Bad(field("spread"), p.spread, "is set but has_spread is false (send 0)");
   }
+  if (p.has_aim) {
+    c.candidates.aim = InRange(p.aim, math::kAimRange, field("aim"));
+  } else if (p.aim != 0.0) {
+    Bad(field("aim"), p.aim, "is set but has_aim is false (send 0)");
+  }
   c.distinct.position_tolerance =
       InRange(p.position_tolerance, math::kPositionToleranceRange, field("position_tolerance"));
   c.distinct.angle_tolerance_deg =
@@ -122,6 +127,8 @@ dtgrasp_msg_PlanParams ToPlanParams(const planner::PlannerConfig& c) {
   p.max_candidates = c.max_candidates;
   p.has_spread = c.candidates.spread.has_value();
   p.spread = c.candidates.spread.value_or(0.0);
+  p.has_aim = c.candidates.aim.has_value();
+  p.aim = c.candidates.aim.value_or(0.0);
   p.position_tolerance = c.distinct.position_tolerance;
   p.angle_tolerance_deg = c.distinct.angle_tolerance_deg;
   p.joint_tolerance_deg = c.distinct.joint_tolerance_deg;

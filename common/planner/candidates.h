@@ -1,10 +1,11 @@
 #pragma once
 // Candidate grasps on one superquadric (paper §III, docs/method.md §5): approach points about
-// 25.4 mm apart on its surface; at each point the hand starts `standoff` off the surface
-// and approaches palm first along the inward normal; three thumb orientations per point,
-// thumb = normalise(approach × principal axis k) for the superquadric's axes k = x_S,
-// y_S, z_S (an axis nearly parallel to the approach is skipped, and so is a thumb equal to
-// one already made at that point); the hand's spread
+// 25.4 mm apart on its surface; at each point the hand approaches palm first along the
+// inward normal turned part of the way toward the object's centroid (CandidateConfig::aim;
+// 0 is the paper's normal approach), starting `standoff` back along that approach; three
+// thumb orientations per point, thumb = normalise(approach × principal axis k) for the
+// superquadric's axes k = x_S, y_S, z_S (an axis nearly parallel to the approach is
+// skipped, and so is a thumb equal to one already made at that point); the hand's spread
 // preset (Barrett: 60°, the tripod).
 //
 // Frames (common/math/NOTATION.md): O object, S the superquadric's frame, H the hand.
@@ -47,8 +48,8 @@ struct CandidateConfig {
   /// (> 0; 25.4 mm = 1 inch, the paper's). Smaller is denser and costs more simulations
   /// (about area / spacing^2 points per node).
   double spacing = 0.0254;
-  /// Distance from the approach point to the hand frame's origin at the start, along the
-  /// outward normal, m, [0, 1]. GraspIt!'s primitive planner starts 80 mm off. The
+  /// Distance from the approach point to the hand frame's origin at the start, back along
+  /// the approach, m, [0, 1]. GraspIt!'s primitive planner starts 80 mm off. The
   /// Barrett's open fingers reach about 45 mm ahead of the palm origin, so less than
   /// that starts many candidates in collision.
   double standoff = 0.08;
@@ -61,6 +62,14 @@ struct CandidateConfig {
   /// are parallel: the same thumb if the approach bisects them one way, opposite thumbs
   /// — two different grasps, both kept — the other way.)
   double duplicate_thumb_deg = 1.0;
+  /// How far each approach turns from the inward normal toward the aim point (the
+  /// planner's: the object's centroid, CloudCentroid), math::kAimRange ([0, 1]): the
+  /// approach is normalise((1 - aim) (-n) + aim u), u the unit direction from the approach
+  /// point to the aim point. 0: the paper's approach along the inward normal; 1: straight
+  /// at the aim point. The normal stays where the aim point is not ahead of the surface
+  /// (u · -n <= 0) or when no aim point is given. Unset: the hand's approach_aim
+  /// (hand::GraspSettings; the Barrett's 0.5, from planner_bench, docs/method.md §5).
+  std::optional<double> aim;
   /// Spread DOF, rad; unset: the hand's preset (Barrett: 60°).
   std::optional<double> spread;
   /// Dart-throwing density of the surface sampler (superquadric::SurfaceSamplingOptions), > 0.
@@ -79,9 +88,11 @@ struct Candidate {
   int level = 1;  ///< the level at which the node appears in the tree (1 = root)
   Eigen::Vector3d p_OA = Eigen::Vector3d::Zero();      ///< approach point A on the superquadric, in O
   Eigen::Vector3d nhat_OA = Eigen::Vector3d::UnitZ();  ///< outward unit normal of the superquadric at A, in O
-  Eigen::Vector3d approach_O = -Eigen::Vector3d::UnitZ();  ///< = -nhat_OA: where the hand moves, in O
+  /// Unit direction the hand moves, in O: -nhat_OA turned toward the aim point by
+  /// CandidateConfig::aim (= -nhat_OA with aim 0).
+  Eigen::Vector3d approach_O = -Eigen::Vector3d::UnitZ();
   Eigen::Vector3d thumb_O = Eigen::Vector3d::UnitX();      ///< unit, orthogonal to approach_O, in O
-  /// Start pose of the hand: origin at p_OA + (standoff + the hand's tcp_depth) nhat_OA;
+  /// Start pose of the hand: origin at p_OA - (standoff + the hand's tcp_depth) approach_O;
   /// approach_axis_H maps to approach_O, thumb_axis_H to thumb_O (a proper rotation).
   Eigen::Isometry3d X_OH = Eigen::Isometry3d::Identity();
   double spread = 0.0;  ///< rad
@@ -96,10 +107,12 @@ Eigen::Matrix3d HandRotation(const hand::GraspSettings& settings, const Eigen::V
                              const Eigen::Vector3d& thumb_O);
 
 /// The candidates of one node, in id order (point, then orientation). `node` and `level`
-/// only label them. Spread: config.spread or settings.spread_preset.
-/// Throws std::invalid_argument for a bad config or superquadric.
+/// only label them. Spread: config.spread or settings.spread_preset. The approaches turn
+/// toward `aim_O` by config.aim (no aim point: along the inward normal).
+/// Throws std::invalid_argument for a bad config, superquadric or aim point.
 std::vector<Candidate> GenerateCandidates(const superquadric::Superquadric& sq, int node, int level,
                                           const hand::GraspSettings& settings,
-                                          const CandidateConfig& config = {});
+                                          const CandidateConfig& config = {},
+                                          const std::optional<Eigen::Vector3d>& aim_O = std::nullopt);
 
 }  // namespace dtgrasp::planner

@@ -156,6 +156,7 @@ std::vector<Candidate> NodeCandidates(const superquadric::DecompositionTree& tre
                                       const CandidateConfig& config) {
   std::vector<int> sorted = nodes;
   std::sort(sorted.begin(), sorted.end());
+  const Eigen::Vector3d aim_O = CloudCentroid(tree);
   std::vector<Candidate> out;
   for (int id : sorted) {
     if (id < 0 || static_cast<std::size_t>(id) >= tree.nodes.size()) {
@@ -163,7 +164,7 @@ std::vector<Candidate> NodeCandidates(const superquadric::DecompositionTree& tre
                               std::to_string(tree.nodes.size()) + " nodes)");
     }
     const superquadric::DecompositionNode& node = tree.nodes[static_cast<std::size_t>(id)];
-    std::vector<Candidate> c = GenerateCandidates(node.superquadric, node.id, node.level, settings, config);
+    std::vector<Candidate> c = GenerateCandidates(node.superquadric, node.id, node.level, settings, config, aim_O);
     out.insert(out.end(), c.begin(), c.end());
   }
   return out;

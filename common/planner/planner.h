@@ -257,7 +257,8 @@ double ApproachRayDistance(const Candidate& candidate, const Eigen::Vector3d& p_
 std::vector<std::vector<bool>> MostPromising(const std::vector<const std::vector<Candidate>*>& rounds, std::size_t n,
                                              const Eigen::Vector3d& p_O);
 
-/// Candidates of the given nodes, in id order (node ascending, then point, orientation).
+/// Candidates of the given nodes, in id order (node ascending, then point, orientation),
+/// their approaches aimed (CandidateConfig::aim) at the tree's CloudCentroid.
 /// Throws std::out_of_range for a node id outside the tree, as GenerateCandidates.
 std::vector<Candidate> NodeCandidates(const superquadric::DecompositionTree& tree,
                                       const std::vector<int>& nodes, const hand::GraspSettings& settings,

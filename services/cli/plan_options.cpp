@@ -39,6 +39,10 @@ void AddPlannerOptions(CLI::App* cmd, PlannerOptions* opts) {
   cmd->add_option("--spacing", c.spacing, "Approach points on each superquadric, m apart")->default_val(c.spacing);
   cmd->add_option("--standoff", c.standoff, "Start distance of the palm off the superquadric, m")
       ->default_val(c.standoff);
+  cmd->add_option("--aim", opts->aim,
+                  "How far the approach turns from the surface normal toward the object's centroid, 0 (the "
+                  "paper's: along the normal) to 1; default: the hand's (Barrett 0.5, Franka 0)")
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--mu", c.friction_mu, "Friction coefficient (rubber on plastic: 1.0)")->default_val(c.friction_mu);
   cmd->add_option("--points", c.sample_points, "Surface points for the decomposition")
       ->check(Unsigned())
@@ -68,6 +72,8 @@ planner::PlannerConfig PlannerConfigOf(PlannerOptions* opts) {
   opts->params.mode = parsed.mode;
   opts->params.single_level = parsed.single_level;
   opts->params.refine_algorithm = parsed.refine_algorithm;
+  opts->params.has_aim = opts->aim.has_value();
+  opts->params.aim = opts->aim.value_or(0.0);
   return messages::ToPlannerConfig(opts->params);
 }
 

@@ -3,6 +3,7 @@
 // that the two cannot drift: the same flags, defaults and checks, the same mapping to the
 // config (messages::ToPlannerConfig), the same mesh loading and scale check.
 
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -24,17 +25,18 @@ struct PlannerOptions {
   std::string mode = "greedy";
   bool force = false;
   std::string refine_algorithm = "sbplx";
+  std::optional<double> aim;  // --aim; unset: the hand's approach_aim
   dtgrasp_msg_PlanParams params = messages::DefaultPlanParams();
 };
 
 /// Adds MESH, --units, --leaves, --mode, --threshold, --top, --budget, --max-candidates,
-/// --force, --spacing, --standoff, --mu, --points, --seed, --refine, --refine-sims,
+/// --force, --spacing, --standoff, --aim, --mu, --points, --seed, --refine, --refine-sims,
 /// --refine-share and --refine-algorithm to `cmd`, reading into
 /// `*opts` (which must outlive the parse).
 void AddPlannerOptions(CLI::App* cmd, PlannerOptions* opts);
 
-/// The config the options stand for (threads 0): --mode and --refine-algorithm parsed
-/// into the params, then
+/// The config the options stand for (threads 0): --mode, --refine-algorithm and --aim
+/// put into the params, then
 /// messages::ToPlannerConfig, the one mapping the services use too. Throws
 /// std::invalid_argument naming the option's field for a value out of range.
 planner::PlannerConfig PlannerConfigOf(PlannerOptions* opts);

@@ -517,6 +517,38 @@ TEST(CliTest, PlanWarnsOnALargeObjectAndReportsTheBudget) {
   EXPECT_EQ(free.out.find("budget"), std::string::npos) << free.out;
 }
 
+// --aim turns the approaches toward the centroid: unset the hand's share (the Barrett's
+// 0.5), recorded in grasps.pb; 0 the paper's normal approach, other candidates; outside
+// [0, 1] refused.
+TEST(CliTest, PlanAimsTheApproachesByTheHandsShareOrAim) {
+  TempDir dir;
+  const fs::path mesh = dir / "box.stl";
+  ASSERT_EQ(RunCommand(kCli + " make-object box -o " + Quote(mesh.string())).exit_code, 0);
+  const std::string plan = kCli + " plan " + Quote(mesh.string()) + " --no-cache --mode level=1 --threads 1 --top 3";
+  const auto run = [&](const std::string& options, const std::string& name) {
+    const auto r = RunCommand(plan + options + " -o " + Quote((dir / name).string()));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return ReadPlan(dir / name);
+  };
+  const archive::GraspPlan unset = run("", "unset"), half = run(" --aim 0.5", "half"), normal = run(" --aim 0", "normal");
+  EXPECT_EQ(unset.params().aim(), 0.5);
+  EXPECT_EQ(normal.params().aim(), 0.0);
+  ASSERT_GT(unset.grasps_size(), 0);
+  ASSERT_EQ(unset.grasps_size(), half.grasps_size());
+  for (int i = 0; i < unset.grasps_size(); ++i) {
+    EXPECT_EQ(unset.grasps(i).candidate(), half.grasps(i).candidate());
+    EXPECT_EQ(unset.grasps(i).epsilon(), half.grasps(i).epsilon());
+  }
+  bool differs = unset.grasps_size() != normal.grasps_size();
+  for (int i = 0; !differs && i < unset.grasps_size(); ++i) {
+    differs = unset.grasps(i).epsilon() != normal.grasps(i).epsilon();
+  }
+  EXPECT_TRUE(differs) << "--aim 0 planned the same grasps as the Barrett's 0.5";
+  const auto bad = RunCommand(plan + " --aim 1.5");
+  EXPECT_EQ(bad.exit_code, 2) << bad.err;
+  EXPECT_NE(bad.err.find("--aim"), std::string::npos) << bad.err;
+}
+
 // Counts and seeds are unsigned: a negative one wrapped to 2^64 - 1 (--budget: no limit,
 // silently, and recorded so in grasps.json; --seed: another seed, silently).
 TEST(CliTest, PlanAndDecomposeRefuseNegativeCounts) {

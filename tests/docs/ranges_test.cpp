@@ -49,6 +49,7 @@ const std::map<std::string, math::Range>& Constants() {
       {"kFrictionConeEdgesRange", math::kFrictionConeEdgesRange},
       {"kSpacingRange", math::kSpacingRange},
       {"kStandoffRange", math::kStandoffRange},
+      {"kAimRange", math::kAimRange},
       {"kSamplePointsRange", math::kSamplePointsRange},
       {"kLimitRange", math::kLimitRange},
       {"kPositionToleranceRange", math::kPositionToleranceRange},
@@ -80,6 +81,7 @@ const std::map<std::string, std::string>& PlanParamsRanges() {
       {"refine_top", math::kRefineTopRange.ToString()},
       {"refine_per_grasp", math::kRefinePerGraspRange.ToString()},
       {"refine_budget_share", math::kRefineBudgetShareRange.ToString()},
+      {"aim", math::kAimRange.ToString()},
   };
   return ranges;
 }

@@ -62,6 +62,7 @@ Eigen::Vector3d ExpectedTip_mm(int finger, double spread, double q, double dista
 TEST(HandModelTest, LoadsBarrett) {
   const HandModel& h = Barrett();
   EXPECT_EQ(h.name(), "barrett_bh8");
+  EXPECT_EQ(h.settings().approach_aim, 0.5);
   ASSERT_EQ(h.links().size(), 12u);
   ASSERT_EQ(h.joints().size(), 11u);
   EXPECT_EQ(h.links()[0].name, "palm");
@@ -274,6 +275,8 @@ TEST_F(BadConfigTest, StructuralErrors) {
                                 HandError, "not orthogonal");
   DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(WithYaml("contact_threshold: 0.0002", "contact_threshold: -1")),
                                 HandError, "contact_threshold");
+  DTGRASP_EXPECT_THROWS_MESSAGE(HandModel::Load(WithYaml("approach_aim: 0.5", "approach_aim: 1.5")), HandError,
+                                "approach_aim");
   // Distal listed before proximal: not palm-outwards.
   const std::string swapped = std::regex_replace(
       yaml_, std::regex("(      - \\{joint: f1_proximal[^\\n]*\\n)(      - \\{joint: f1_distal[^\\n]*\\n)"), "$2$1");
@@ -319,6 +322,7 @@ TEST(FrankaHandTest, LoadsTwoPrismaticJawsEachItsOwnClosingDof) {
   ASSERT_GE(j2, 0);
   EXPECT_EQ(h.joints()[static_cast<std::size_t>(j2)].mimic, h.FindJoint("finger_joint1"));
   EXPECT_DOUBLE_EQ(h.settings().tcp_depth, 0.1034);
+  EXPECT_EQ(h.settings().approach_aim, 0.0);  // unset: the paper's approach along the normal
   EXPECT_DOUBLE_EQ(h.thinnest_shape(), 0.0038);  // the carriage sledge
 }
 

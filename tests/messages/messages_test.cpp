@@ -48,6 +48,7 @@ void ExpectSameCarried(const planner::PlannerConfig& a, const planner::PlannerCo
   EXPECT_EQ(a.candidates.spacing, b.candidates.spacing);
   EXPECT_EQ(a.candidates.standoff, b.candidates.standoff);
   EXPECT_EQ(a.candidates.spread, b.candidates.spread);
+  EXPECT_EQ(a.candidates.aim, b.candidates.aim);
   EXPECT_EQ(a.simulation.mu, b.simulation.mu);
   EXPECT_EQ(a.max_simulations, b.max_simulations);
   EXPECT_EQ(a.max_candidates, b.max_candidates);
@@ -74,6 +75,7 @@ planner::PlannerConfig UnusualConfig() {
   c.candidates.spacing = 0.0254 / 3;
   c.candidates.standoff = 0.07;
   c.candidates.spread = 0.9;
+  c.candidates.aim = 0.3 + 1e-17;
   c.simulation.mu = 0.7;
   c.max_simulations = 55;
   c.max_candidates = 0;
@@ -93,6 +95,8 @@ TEST(PlanParamsTest, DefaultsAreThePlannersDefaults) {
   EXPECT_EQ(DefaultPlanParams().leaves, dtgrasp_msg_DEFAULT_LEAVES);
   EXPECT_EQ(DefaultPlanParams().max_candidates, dtgrasp_msg_DEFAULT_MAX_CANDIDATES);
   EXPECT_FALSE(DefaultPlanParams().has_spread);
+  EXPECT_FALSE(DefaultPlanParams().has_aim);  // the hand's approach_aim
+  EXPECT_EQ(DefaultPlanParams().aim, 0.0);
 }
 
 TEST(PlanParamsTest, EveryCarriedFieldRoundTrips) {
@@ -122,6 +126,15 @@ TEST(PlanParamsTest, OutOfRangeFieldsAreNamed) {
   p.has_spread = true;
   p.spread = std::numeric_limits<double>::infinity();
   DTGRASP_EXPECT_THROWS_MESSAGE(ToPlannerConfig(p), BadSample, "PlanParams.spread = inf is not finite");
+  p = DefaultPlanParams();
+  p.has_aim = true;
+  p.aim = 1.5;
+  DTGRASP_EXPECT_THROWS_MESSAGE(ToPlannerConfig(p), BadSample, "PlanParams.aim = 1.5 is out of range [0, 1]");
+  p.aim = 0.0;  // set: the paper's normal approach, whatever the hand's
+  EXPECT_EQ(ToPlannerConfig(p).candidates.aim, 0.0);
+  p.has_aim = false;
+  p.aim = 0.5;
+  DTGRASP_EXPECT_THROWS_MESSAGE(ToPlannerConfig(p), BadSample, "PlanParams.aim = 0.5 is set but has_aim is false");
   p = DefaultPlanParams();
   p.sample_points = 99;
   DTGRASP_EXPECT_THROWS_MESSAGE(ToPlannerConfig(p), BadSample, "PlanParams.sample_points = 99 is out of range [100, 1000000]");
@@ -497,7 +510,10 @@ TEST(WorkTest, RefinementBatchesAndTheirRefinementsRoundTripBitForBit) {
     EXPECT_EQ(rback.refinements[i].grasp, r.refinements[i].grasp);
     EXPECT_EQ(b.improved, a.improved);
     EXPECT_EQ(b.simulations, a.simulations);
-    EXPECT_EQ(b.candidate.refined, a.improved);
+    // Refined when improved, or when the task started from a grasp refined already (the
+    // box's plan refines: its best grasps may be refined ones).
+    EXPECT_TRUE(!a.improved || a.candidate.refined);
+    EXPECT_EQ(b.candidate.refined, a.candidate.refined);
     ExpectSame(b.candidate, a.candidate);
     ExpectSame(b.result, a.result);
   }

@@ -12,6 +12,7 @@
 
 #include "fixture/fixture.h"
 #include "hand/hand_model.h"
+#include "planner/planner.h"
 
 namespace dtgrasp::planner {
 namespace {
@@ -264,6 +265,86 @@ TEST(CandidatesTest, HandRotationFollowsTheHandsAxes) {
                                 "orthogonal");
 }
 
+// The approach turns from the inward normal toward the aim point by the aim share: 0 the
+// normal (as without an aim point), 1 straight at it, 0.5 the bisector; where the aim point
+// is behind the surface the normal stays. The hand starts back along its approach.
+TEST(CandidatesTest, ApproachesTurnTowardTheAimPointByTheAimShare) {
+  const superquadric::Superquadric sq = TestSuperquadric();
+  const hand::GraspSettings settings = Barrett();
+  // Inside, off the centre: ahead of most of the surface; and one outside, behind some of it.
+  const Eigen::Vector3d inside = sq.X_OS * Eigen::Vector3d(0.01, -0.008, 0.02);
+  const Eigen::Vector3d outside = sq.X_OS * Eigen::Vector3d(0.0, 0.0, 0.12);
+  const double back = CandidateConfig{}.standoff + settings.tcp_depth;
+  for (const Eigen::Vector3d& aim_O : {inside, outside}) {
+    int aimed = 0, kept_normal = 0;
+    for (double aim : {0.0, 0.5, 1.0}) {
+      SCOPED_TRACE("aim " + std::to_string(aim));
+      CandidateConfig config;
+      config.aim = aim;
+      const std::vector<Candidate> candidates = GenerateCandidates(sq, 0, 1, settings, config, aim_O);
+      ASSERT_GT(candidates.size(), 20u);
+      for (const Candidate& c : candidates) {
+        const Eigen::Vector3d inward = -c.nhat_OA;
+        const Eigen::Vector3d u = (aim_O - c.p_OA).normalized();
+        Eigen::Vector3d expected = inward;
+        if (u.dot(inward) > 0.0 && aim > 0.0) {
+          expected = ((1.0 - aim) * inward + aim * u).normalized();
+          aimed += aim == 1.0;
+          if (aim == 1.0) {
+            EXPECT_LT(ApproachRayDistance(c, aim_O), 1e-9);  // straight at it
+          }
+          if (aim == 0.5) {  // the bisector
+            EXPECT_NEAR(std::acos(std::min(1.0, c.approach_O.dot(inward))),
+                        std::acos(std::min(1.0, c.approach_O.dot(u))), 1e-9);
+          }
+        } else if (aim == 1.0) {
+          ++kept_normal;
+        }
+        EXPECT_LT((c.approach_O - expected).norm(), 1e-12) << c.id.ToString();
+        EXPECT_LT((c.X_OH.linear() * settings.approach_axis_H - c.approach_O).norm(), 1e-12);
+        EXPECT_LT((c.X_OH.translation() - (c.p_OA - back * c.approach_O)).norm(), 1e-12);
+        EXPECT_LT(std::abs(c.thumb_O.dot(c.approach_O)), 1e-9);
+      }
+    }
+    EXPECT_GT(aimed, 0);
+    if (aim_O == outside) {
+      EXPECT_GT(kept_normal, 0);  // the far side of the surface keeps the normal
+    }
+  }
+  // Without an aim point every approach is the normal, whatever the share.
+  CandidateConfig half;
+  half.aim = 0.5;
+  for (const Candidate& c : GenerateCandidates(sq, 0, 1, settings, half)) {
+    EXPECT_EQ(c.approach_O, -c.nhat_OA);
+  }
+}
+
+// Unset, the share is the hand's approach_aim (the Barrett's 0.5); set, the config's.
+TEST(CandidatesTest, TheAimShareDefaultsToTheHands) {
+  const superquadric::Superquadric sq = TestSuperquadric();
+  hand::GraspSettings settings = Barrett();
+  ASSERT_EQ(settings.approach_aim, 0.5);
+  const Eigen::Vector3d aim_O = sq.X_OS * Eigen::Vector3d(0.01, -0.008, 0.02);
+  CandidateConfig half, none;
+  half.aim = 0.5;
+  none.aim = 0.0;
+  const auto poses = [](const std::vector<Candidate>& v) {
+    std::vector<std::pair<std::string, Eigen::Matrix4d>> out;
+    for (const Candidate& c : v) out.emplace_back(c.id.ToString(), c.X_OH.matrix());
+    return out;
+  };
+  EXPECT_EQ(poses(GenerateCandidates(sq, 0, 1, settings, {}, aim_O)),
+            poses(GenerateCandidates(sq, 0, 1, settings, half, aim_O)));
+  EXPECT_NE(poses(GenerateCandidates(sq, 0, 1, settings, {}, aim_O)),
+            poses(GenerateCandidates(sq, 0, 1, settings, none, aim_O)));
+  settings.approach_aim = 0.0;
+  EXPECT_EQ(poses(GenerateCandidates(sq, 0, 1, settings, {}, aim_O)),
+            poses(GenerateCandidates(sq, 0, 1, settings, none, aim_O)));
+  settings.approach_aim = 2.0;
+  DTGRASP_EXPECT_THROWS_MESSAGE(GenerateCandidates(sq, 0, 1, settings, {}, aim_O), std::invalid_argument,
+                                "GraspSettings.approach_aim");
+}
+
 TEST(CandidatesTest, BadConfigNamesTheField) {
   const superquadric::Superquadric sq = TestSuperquadric();
   CandidateConfig c;
@@ -279,6 +360,14 @@ TEST(CandidatesTest, BadConfigNamesTheField) {
   c = {};
   c.duplicate_thumb_deg = 90.0;
   DTGRASP_EXPECT_THROWS_MESSAGE(c.Validate(), std::invalid_argument, "CandidateConfig.duplicate_thumb_deg");
+  c = {};
+  c.aim = 1.5;
+  DTGRASP_EXPECT_THROWS_MESSAGE(c.Validate(), std::invalid_argument, "CandidateConfig.aim = 1.5 is out of range [0, 1]");
+  c = {};
+  c.aim = -0.1;
+  DTGRASP_EXPECT_THROWS_MESSAGE(c.Validate(), std::invalid_argument, "CandidateConfig.aim");
+  DTGRASP_EXPECT_THROWS_MESSAGE(GenerateCandidates(sq, 0, 1, Barrett(), {}, Eigen::Vector3d(std::nan(""), 0, 0)),
+                                std::invalid_argument, "aim point is not finite");
   c = {};
   c.spread = std::nan("");
   DTGRASP_EXPECT_THROWS_MESSAGE(c.Validate(), std::invalid_argument, "CandidateConfig.spread");
