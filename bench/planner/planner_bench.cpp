@@ -32,8 +32,15 @@
 //
 // Usage: planner_bench [--quick] [--refine-top K] [--refine-sims N] [--refine-share S]
 //                      [--refine-algorithm sbplx|bobyqa|cobyla|neldermead] [--spacing M]
-//                      [--objects NAME,NAME...] [csv_path]
+//                      [--objects NAME,NAME...] [--ceiling N] [csv_path]
 // (--spacing: the tree's candidate spacing, m; --objects: only these objects.)
+//
+//   4. With --ceiling N: how far from the best known the methods are. Per object, the mean ε
+//      of the top 10 distinct grasps of the pool of every simulation the bench ran on it
+//      (the full plan, box rays, random, the refined plans' grasps) and N more random ones
+//      (another seed): a lower bound of what any method could reach. Its ratio to the
+//      better baseline at each budget bounds (as far as the pool shows) the gain any
+//      method can have over it there.
 
 #include <algorithm>
 #include <chrono>
@@ -79,6 +86,8 @@ double g_refine_share = 0.3;
 std::string g_refine_algorithm = "sbplx";
 // --spacing: the tree's candidate spacing (CandidateConfig::spacing); --objects a,b: only those.
 double g_spacing = planner::CandidateConfig{}.spacing;
+// --ceiling N: part 4, N more random simulations per object pooled with every other one.
+std::size_t g_ceiling = 0;
 
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
@@ -430,11 +439,13 @@ int main(int argc, char** argv) {
       g_refine_algorithm = argv[++i];
     else if (a == "--spacing" && i + 1 < argc)
       g_spacing = std::atof(argv[++i]);
+    else if (a == "--ceiling" && i + 1 < argc)
+      g_ceiling = static_cast<std::size_t>(std::atol(argv[++i]));
     else if (a == "--objects" && i + 1 < argc)
       only = argv[++i];
     else if (a == "-h" || a == "--help") {
       std::printf("usage: planner_bench [--quick] [--refine-top K] [--refine-sims N] [--refine-share S] "
-                  "[--refine-algorithm A] [--spacing M] [--objects NAME,NAME...] [csv_path (default ./planner_bench.csv)]\n");
+                  "[--refine-algorithm A] [--spacing M] [--objects NAME,NAME...] [--ceiling N] [csv_path (default ./planner_bench.csv)]\n");
       return 0;
     } else
       csv_path = a;
@@ -491,6 +502,7 @@ int main(int argc, char** argv) {
   std::map<std::string, std::vector<std::vector<double>>> best_eps, tenth_eps;
   std::map<std::string, std::vector<Milestones>> milestones;
   std::ostringstream table1, table2, table3, table4;
+  std::vector<double> ceilings;  // part 4, per object
   char line[512];
 
   for (const Object& obj : objects) {
@@ -607,6 +619,7 @@ int main(int argc, char** argv) {
       runs["random"] = Simulate(model, poses, max_budget, random_gen);
     }
     // ---- 3. tree + refinement at the same total budgets
+    std::vector<planner::Evaluation> refined_grasps;  // for part 4's pool
     {
       std::vector<double> per_budget_mean, per_budget_best;
       for (long b : budgets) {
@@ -620,7 +633,10 @@ int main(int argc, char** argv) {
         planner::PlanResult r;
         PlanRun(model, tree, c, &r);
         std::vector<double> eps;
-        for (const planner::Grasp& g : r.grasps) eps.push_back(g.epsilon);
+        for (const planner::Grasp& g : r.grasps) {
+          eps.push_back(g.epsilon);
+          refined_grasps.push_back(planner::Evaluation{g.candidate, g.result});
+        }
         per_budget_mean.push_back(MeanTop(eps));
         per_budget_best.push_back(At(eps, 0));
         const std::size_t n = r.stats.simulated + r.stats.refinement_simulations;
@@ -635,6 +651,17 @@ int main(int argc, char** argv) {
       }
       mean10["refine"].push_back(per_budget_mean);
       best_eps["refine"].push_back(per_budget_best);
+    }
+    // ---- 4. the pool's top 10
+    if (g_ceiling > 0) {
+      std::vector<planner::Evaluation> pool = full_run.evals;
+      for (const char* m : {"boxray", "random"}) pool.insert(pool.end(), runs[m].evals.begin(), runs[m].evals.end());
+      pool.insert(pool.end(), refined_grasps.begin(), refined_grasps.end());
+      const Run more = Simulate(model, RandomPoses(model, settings, g_ceiling, 3), g_ceiling, 0.0);
+      pool.insert(pool.end(), more.evals.begin(), more.evals.end());
+      const double ceiling = MeanTop(DistinctEpsilons(pool, pool.size()));
+      ceilings.push_back(ceiling);
+      csv.Row("ceiling", obj.name, "pool", 0, static_cast<long>(pool.size()), "mean_top10_eps", ceiling);
     }
     csv.Row("setup", obj.name, "boxray", 0, 0, "rays", static_cast<double>(rays));
     csv.Row("setup", obj.name, "boxray", 0, 0, "candidates", static_cast<double>(boxray_total));
@@ -772,6 +799,31 @@ int main(int argc, char** argv) {
                 "ahead or level on %d of %zu | ratio to the tree alone x%.2f\n",
                 budgets[b], avg / static_cast<double>(objects.size()), GeoMean(vs_better), vs_better.size(), ahead,
                 objects.size(), GeoMean(vs_tree));
+  }
+
+  if (!ceilings.empty()) {
+    std::printf("\n== 4. The best known: mean eps of the top 10 distinct grasps of every simulation run on the object "
+                "and %zu more random ones\n", g_ceiling);
+    std::printf("object        pool10 | better baseline / pool10 at each budget | tree+refine / pool10 at each budget\n");
+    for (std::size_t o = 0; o < objects.size(); ++o) {
+      std::printf("%-13s %.3f |", obj_names[o].c_str(), ceilings[o]);
+      for (std::size_t b = 0; b < budgets.size(); ++b)
+        std::printf(" %.2f", std::max(mean10["boxray"][o][b], mean10["random"][o][b]) / ceilings[o]);
+      std::printf(" |");
+      for (std::size_t b = 0; b < budgets.size(); ++b) std::printf(" %.2f", mean10["refine"][o][b] / ceilings[o]);
+      std::printf("\n");
+    }
+    for (std::size_t b = 0; b < budgets.size(); ++b) {
+      std::vector<double> headroom, mine;
+      for (std::size_t o = 0; o < objects.size(); ++o) {
+        const double better = std::max(mean10["boxray"][o][b], mean10["random"][o][b]);
+        if (better > 0) headroom.push_back(ceilings[o] / better);
+        if (mean10["refine"][o][b] > 0) mine.push_back(mean10["refine"][o][b] / ceilings[o]);
+      }
+      std::printf("  budget %5ld: pool10 / better baseline x%.2f (the most any method could lead it by, as far as the "
+                  "pool shows; geometric mean over %zu objects) | tree+refine / pool10 x%.2f\n",
+                  budgets[b], GeoMean(headroom), headroom.size(), GeoMean(mine));
+    }
   }
 
   {
