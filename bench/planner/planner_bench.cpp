@@ -32,13 +32,14 @@
 //
 // Usage: planner_bench [--quick] [--refine-top K] [--refine-sims N] [--refine-share S]
 //                      [--refine-algorithm sbplx|bobyqa|cobyla|neldermead] [--spacing M]
-//                      [--objects NAME,NAME...] [--ceiling N] [csv_path]
+//                      [--objects NAME,NAME...] [--ceiling N] [--ceiling-refine P] [csv_path]
 // (--spacing: the tree's candidate spacing, m; --objects: only these objects.)
 //
 //   4. With --ceiling N: how far from the best known the methods are. Per object, the mean ε
 //      of the top 10 distinct grasps of the pool of every simulation the bench ran on it
 //      (the full plan, box rays, random, the refined plans' grasps) and N more random ones
-//      (another seed): a lower bound of what any method could reach. Its ratio to the
+//      (another seed), and with --ceiling-refine P the best 20 distinct of them refined further
+//      (P simulations each): a lower bound of what any method could reach. Its ratio to the
 //      better baseline at each budget bounds (as far as the pool shows) the gain any
 //      method can have over it there.
 
@@ -88,6 +89,10 @@ std::string g_refine_algorithm = "sbplx";
 double g_spacing = planner::CandidateConfig{}.spacing;
 // --ceiling N: part 4, N more random simulations per object pooled with every other one.
 std::size_t g_ceiling = 0;
+// --ceiling-refine P: part 4 also refines the pool's best kCeilingRefined distinct grasps, P
+// simulations each.
+std::size_t g_ceiling_refine = 0;
+constexpr std::size_t kCeilingRefined = 20;
 
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
@@ -122,16 +127,24 @@ struct Run {
 bool Stable(const planner::Evaluation& e) { return e.force_closure() && e.epsilon() >= kThreshold; }
 
 // ε of the distinct grasps of the first n simulations, best first.
-std::vector<double> DistinctEpsilons(const std::vector<planner::Evaluation>& evals, std::size_t n) {
+// The indices of the distinct grasps among the first n evaluations, best first (ranked and
+// clustered as the planner does).
+std::vector<std::size_t> DistinctIndices(const std::vector<planner::Evaluation>& evals, std::size_t n) {
   const std::vector<planner::Evaluation> prefix(evals.begin(), evals.begin() + static_cast<long>(std::min(n, evals.size())));
   const std::vector<std::size_t> ranked = planner::Rank(prefix);
   std::vector<planner::GraspPose> poses;
   poses.reserve(ranked.size());
   for (std::size_t i : ranked) poses.push_back({prefix[i].result.X_OH, prefix[i].result.joint_values});
   const std::vector<std::size_t> leader = planner::ClusterDistinct(poses, planner::DistinctConfig{});
-  std::vector<double> eps;
+  std::vector<std::size_t> out;
   for (std::size_t i = 0; i < ranked.size(); ++i)
-    if (leader[i] == i) eps.push_back(prefix[ranked[i]].epsilon());
+    if (leader[i] == i) out.push_back(ranked[i]);
+  return out;
+}
+
+std::vector<double> DistinctEpsilons(const std::vector<planner::Evaluation>& evals, std::size_t n) {
+  std::vector<double> eps;
+  for (std::size_t i : DistinctIndices(evals, n)) eps.push_back(evals[i].epsilon());
   return eps;
 }
 
@@ -306,11 +319,19 @@ Run Simulate(const sim::SimModel& model, const std::vector<Eigen::Isometry3d>& p
   const auto t0 = Clock::now();  // the SimData (ODE's collision tree) is counted, as in Plan
   sim::SimData data(model);
   sim::EvalRequest req;  // spread: the preset (60°), μ 1, fast ε
+  const hand::GraspSettings& settings = model.hand().settings();
   for (std::size_t i = 0; i < std::min(n, poses.size()); ++i) {
     req.X_OH = poses[i];
     planner::Evaluation e;
     e.candidate.id = {0, static_cast<int>(i), 0};
     e.candidate.X_OH = poses[i];
+    // The rest of the candidate, for part 4's refinement: the pose starts kStandoff off the
+    // surface point it aims at.
+    e.candidate.approach_O = poses[i].linear() * settings.approach_axis_H;
+    e.candidate.thumb_O = poses[i].linear() * settings.thumb_axis_H;
+    e.candidate.nhat_OA = -e.candidate.approach_O;
+    e.candidate.p_OA = poses[i].translation() + kStandoff * e.candidate.approach_O;
+    e.candidate.spread = settings.spread_preset;
     e.result = sim::Evaluate(model, data, req);
     run.evals.push_back(std::move(e));
     run.t.push_back(generation_seconds * static_cast<double>(i + 1) / static_cast<double>(poses.size()) +
@@ -441,11 +462,13 @@ int main(int argc, char** argv) {
       g_spacing = std::atof(argv[++i]);
     else if (a == "--ceiling" && i + 1 < argc)
       g_ceiling = static_cast<std::size_t>(std::atol(argv[++i]));
+    else if (a == "--ceiling-refine" && i + 1 < argc)
+      g_ceiling_refine = static_cast<std::size_t>(std::atol(argv[++i]));
     else if (a == "--objects" && i + 1 < argc)
       only = argv[++i];
     else if (a == "-h" || a == "--help") {
       std::printf("usage: planner_bench [--quick] [--refine-top K] [--refine-sims N] [--refine-share S] "
-                  "[--refine-algorithm A] [--spacing M] [--objects NAME,NAME...] [--ceiling N] [csv_path (default ./planner_bench.csv)]\n");
+                  "[--refine-algorithm A] [--spacing M] [--objects NAME,NAME...] [--ceiling N] [--ceiling-refine P] [csv_path (default ./planner_bench.csv)]\n");
       return 0;
     } else
       csv_path = a;
@@ -503,6 +526,7 @@ int main(int argc, char** argv) {
   std::map<std::string, std::vector<Milestones>> milestones;
   std::ostringstream table1, table2, table3, table4;
   std::vector<double> ceilings;  // part 4, per object
+  std::vector<double> ceilings_sampled;  // the same before --ceiling-refine
   char line[512];
 
   for (const Object& obj : objects) {
@@ -659,6 +683,27 @@ int main(int argc, char** argv) {
       pool.insert(pool.end(), refined_grasps.begin(), refined_grasps.end());
       const Run more = Simulate(model, RandomPoses(model, settings, g_ceiling, 3), g_ceiling, 0.0);
       pool.insert(pool.end(), more.evals.begin(), more.evals.end());
+      ceilings_sampled.push_back(MeanTop(DistinctEpsilons(pool, pool.size())));
+      csv.Row("ceiling", obj.name, "sampled", 0, static_cast<long>(pool.size()), "mean_top10_eps", ceilings_sampled.back());
+      if (g_ceiling_refine > 0) {
+        // The pool's best distinct grasps, each searched further (the planner's refinement,
+        // g_ceiling_refine simulations each): better grasps than sampling found, if any.
+        planner::RefineConfig rc;
+        rc.top = 1;
+        rc.per_grasp = g_ceiling_refine;
+        const planner::PlannerConfig pc = BaseConfig();
+        sim::SimData data(model);
+        const std::vector<std::size_t> best = DistinctIndices(pool, pool.size());
+        std::vector<planner::Evaluation> found;
+        for (std::size_t k = 0; k < std::min<std::size_t>(best.size(), kCeilingRefined); ++k) {
+          const planner::Evaluation& e = pool[best[k]];
+          const planner::Refinement r =
+              planner::RefineGrasp(e.candidate, e.result, g_ceiling_refine, rc, model.hand(),
+                                   [&](const planner::Candidate& c) { return planner::EvaluateCandidate(model, data, c, pc); });
+          if (r.improved) found.push_back(planner::Evaluation{r.candidate, r.result});
+        }
+        pool.insert(pool.end(), found.begin(), found.end());
+      }
       const double ceiling = MeanTop(DistinctEpsilons(pool, pool.size()));
       ceilings.push_back(ceiling);
       csv.Row("ceiling", obj.name, "pool", 0, static_cast<long>(pool.size()), "mean_top10_eps", ceiling);
@@ -779,6 +824,10 @@ int main(int argc, char** argv) {
                 base, GeoMean(f), GeoMean(t), f.size(), tree_only, base, base_only, neither);
   }
 
+  // The better naive sampler's mean top-10 ε on object o at budget index b.
+  const auto better_baseline = [&](std::size_t o, std::size_t b) {
+    return std::max(mean10["boxray"][o][b], mean10["random"][o][b]);
+  };
   std::printf("\n== 3. Tree + refinement (%s: the best %d distinct grasps, at most %zu simulations each, %.0f%% of the budget) at equal total budgets\n",
               g_refine_algorithm.c_str(), g_refine_top, g_refine_per_grasp, 100.0 * g_refine_share);
   std::printf("object  method  budget  sims |  best  10th  mean10\n%s", table4.str().c_str());
@@ -786,7 +835,7 @@ int main(int argc, char** argv) {
     std::vector<double> vs_better, vs_tree;
     int ahead = 0;
     for (std::size_t o = 0; o < objects.size(); ++o) {
-      const double better = std::max(mean10["boxray"][o][b], mean10["random"][o][b]);
+      const double better = better_baseline(o, b);
       const double mine = mean10["refine"][o][b];
       if (better > 0 && mine > 0) vs_better.push_back(mine / better);
       if (mean10["tree"][o][b] > 0 && mine > 0) vs_tree.push_back(mine / mean10["tree"][o][b]);
@@ -804,11 +853,14 @@ int main(int argc, char** argv) {
   if (!ceilings.empty()) {
     std::printf("\n== 4. The best known: mean eps of the top 10 distinct grasps of every simulation run on the object "
                 "and %zu more random ones\n", g_ceiling);
-    std::printf("object        pool10 | better baseline / pool10 at each budget | tree+refine / pool10 at each budget\n");
+    if (g_ceiling_refine > 0)
+      std::printf("and the best %zu distinct of them refined with %zu simulations each (sampled: pool10 before)\n",
+                  kCeilingRefined, g_ceiling_refine);
+    std::printf("object        pool10 sampled | better baseline / pool10 at each budget | tree+refine / pool10 at each budget\n");
     for (std::size_t o = 0; o < objects.size(); ++o) {
-      std::printf("%-13s %.3f |", obj_names[o].c_str(), ceilings[o]);
+      std::printf("%-13s %.3f  %.3f |", obj_names[o].c_str(), ceilings[o], ceilings_sampled[o]);
       for (std::size_t b = 0; b < budgets.size(); ++b)
-        std::printf(" %.2f", std::max(mean10["boxray"][o][b], mean10["random"][o][b]) / ceilings[o]);
+        std::printf(" %.2f", better_baseline(o, b) / ceilings[o]);
       std::printf(" |");
       for (std::size_t b = 0; b < budgets.size(); ++b) std::printf(" %.2f", mean10["refine"][o][b] / ceilings[o]);
       std::printf("\n");
@@ -816,7 +868,7 @@ int main(int argc, char** argv) {
     for (std::size_t b = 0; b < budgets.size(); ++b) {
       std::vector<double> headroom, mine;
       for (std::size_t o = 0; o < objects.size(); ++o) {
-        const double better = std::max(mean10["boxray"][o][b], mean10["random"][o][b]);
+        const double better = better_baseline(o, b);
         if (better > 0) headroom.push_back(ceilings[o] / better);
         if (mean10["refine"][o][b] > 0) mine.push_back(mean10["refine"][o][b] / ceilings[o]);
       }
