@@ -7,6 +7,9 @@
 
 namespace dtgrasp::messages {
 
+static_assert(dtgrasp_msg_MAX_REFINE_FOUND == dtgrasp_msg_MAX_REFINE_ITEMS * planner::kMaxRefinementFound,
+              "a refinement batch's found grasps: MAX_REFINE_ITEMS x kMaxRefinementFound");
+
 using internal::At;
 using internal::Finite;
 using transport::Borrow;
@@ -131,6 +134,27 @@ SimResultsOut::SimResultsOut(const SimResults& r) {
     o.simulations = static_cast<std::uint32_t>(std::min<std::size_t>(in.refinement.simulations, UINT32_MAX));
   }
   sample_.refinements = Borrow<dds_sequence_dtgrasp_msg_RefinedGrasp>(refinements_);
+  std::size_t found = 0;
+  for (const pipeline::RefineResult& in : r.refinements) {
+    if (in.refinement.found.size() > planner::kMaxRefinementFound) {
+      throw std::length_error("SimResults.refinements: " + std::to_string(in.refinement.found.size()) +
+                              " grasps found by one refinement, at most " +
+                              std::to_string(planner::kMaxRefinementFound));
+    }
+    found += in.refinement.found.size();
+  }
+  found_results_.reserve(found);  // the samples point into them
+  found_.resize(found);
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < r.refinements.size(); ++i) {
+    for (const planner::SearchGrasp& g : r.refinements[i].refinement.found) {
+      dtgrasp_msg_FoundGrasp& o = found_[k++];
+      o.refinement = static_cast<std::uint32_t>(i);
+      Encode(g.candidate, &o.candidate);
+      o.result = found_results_.emplace_back(g.result).sample();
+    }
+  }
+  sample_.found = Borrow<dds_sequence_dtgrasp_msg_FoundGrasp>(found_);
 }
 
 SimResults DecodeSimResults(const dtgrasp_msg_SimResults& s) {
@@ -162,6 +186,31 @@ SimResults DecodeSimResults(const dtgrasp_msg_SimResults& s) {
     out.refinement.result = Decode(o.result, field + ".result");
     out.refinement.simulations = o.simulations;
     r.refinements.push_back(std::move(out));
+  }
+  for (std::uint32_t i = 0; i < s.found._length; ++i) {
+    const dtgrasp_msg_FoundGrasp& o = s.found._buffer[i];
+    const std::string field = At("SimResults.found", i);
+    if (o.refinement >= r.refinements.size()) {
+      throw BadSample(field + ".refinement = " + std::to_string(o.refinement) + " is not one of the " +
+                      std::to_string(r.refinements.size()) + " refinements");
+    }
+    if (i > 0 && o.refinement < s.found._buffer[i - 1].refinement) {
+      throw BadSample(field + " is out of order: by refinement, each one's best first");
+    }
+    std::vector<planner::SearchGrasp>& found = r.refinements[o.refinement].refinement.found;
+    planner::SearchGrasp g{Decode(o.candidate, field + ".candidate"), Decode(o.result, field + ".result")};
+    if (!g.candidate.refined) throw BadSample(field + ".candidate is not marked refined");
+    if (g.result.status != sim::EvalStatus::kGrasped || !g.result.force_closure) {
+      throw BadSample(field + ".result is not a force-closure grasp");
+    }
+    if (!found.empty() && g.result.epsilon > found.back().result.epsilon) {
+      throw BadSample(field + " is out of order: by refinement, each one's best first");
+    }
+    if (found.size() == planner::kMaxRefinementFound) {
+      throw BadSample(field + ": more than " + std::to_string(planner::kMaxRefinementFound) +
+                      " grasps found by one refinement");
+    }
+    found.push_back(std::move(g));
   }
   return r;
 }

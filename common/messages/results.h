@@ -56,8 +56,8 @@ struct SimResults {
 
 class SimResultsOut {
  public:
-  /// Throws std::length_error as EvalResultOut, or over MAX_BATCH_CANDIDATES results or
-  /// MAX_REFINE_ITEMS refinements.
+  /// Throws std::length_error as EvalResultOut, or over MAX_BATCH_CANDIDATES results,
+  /// MAX_REFINE_ITEMS refinements or planner::kMaxRefinementFound grasps found by one.
   explicit SimResultsOut(const SimResults& results);
   SimResultsOut(const SimResultsOut&) = delete;
   SimResultsOut& operator=(const SimResultsOut&) = delete;
@@ -68,11 +68,15 @@ class SimResultsOut {
   std::vector<dtgrasp_msg_CandidateResult> items_;
   std::vector<EvalResultOut> refined_results_;
   std::vector<dtgrasp_msg_RefinedGrasp> refinements_;
+  std::vector<EvalResultOut> found_results_;
+  std::vector<dtgrasp_msg_FoundGrasp> found_;
   dtgrasp_msg_SimResults sample_{};
 };
 
 /// Throws BadSample (empty ids, a bad candidate or result; both results and
-/// refinements; an improved refinement whose candidate is not marked refined).
+/// refinements; an improved refinement whose candidate is not marked refined; a found
+/// grasp of no refinement, out of order, not marked refined, not force closure, or over
+/// planner::kMaxRefinementFound of one refinement).
 SimResults DecodeSimResults(const dtgrasp_msg_SimResults& sample);
 
 struct GraspSet {

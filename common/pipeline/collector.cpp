@@ -121,15 +121,8 @@ planner::PlanResult Collector::Finish(const std::string& id) const {
   for (const planner::RefineTask& t : tasks) {
     const auto r = job.refinements.find({report.planned_rounds + 1, t.grasp});
     if (r == job.refinements.end()) throw std::logic_error("Collector::Finish: the refinement of a grasp is missing");
-    if (r->second.candidate.id != t.candidate.id) {
-      throw std::runtime_error("the refinement of grasp " + std::to_string(t.grasp) + " is of candidate " +
-                               r->second.candidate.id.ToString() + ", the ranker's grasp is " +
-                               t.candidate.id.ToString());
-    }
-    if (r->second.simulations > t.budget) {
-      throw std::runtime_error("the refinement of grasp " + std::to_string(t.grasp) + " spent " +
-                               std::to_string(r->second.simulations) + " simulations, the ranker's task has " +
-                               std::to_string(t.budget));
+    if (const auto problem = planner::RefinementProblem(t, r->second, job.config)) {
+      throw std::runtime_error("the refinement of grasp " + std::to_string(t.grasp) + " " + *problem);
     }
     refined.push_back(r->second);
   }

@@ -208,15 +208,8 @@ ResultsOutcome Coordinator::OnRefinements(const dispatch::WorkerId& worker, cons
       reject(where + " has no grasp " + std::to_string(r.grasp));
       continue;
     }
-    const planner::RefineTask& task = refining.tasks[r.grasp];
-    if (r.refinement.candidate.id != task.candidate.id) {
-      reject(where + ": grasp " + std::to_string(r.grasp) + " is candidate " + task.candidate.id.ToString() + ", not " +
-             r.refinement.candidate.id.ToString());
-      continue;
-    }
-    if (r.refinement.simulations > task.budget) {
-      reject(where + ": grasp " + std::to_string(r.grasp) + " spent " + std::to_string(r.refinement.simulations) +
-             " simulations of a budget of " + std::to_string(task.budget));
+    if (const auto problem = planner::RefinementProblem(refining.tasks[r.grasp], r.refinement, job.config)) {
+      reject(where + ": grasp " + std::to_string(r.grasp) + " " + *problem);
       continue;
     }
     const dispatch::ResultOutcome o = dispatcher_.OnResult(worker, id, round, batch, epoch,

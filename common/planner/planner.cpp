@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <numeric>
 #include <optional>
@@ -546,7 +547,7 @@ std::vector<RefineTask> RefineTasks(const PlanResult& ranked, const PlannerConfi
 
 Refinement RunRefineTask(const sim::SimModel& model, sim::SimData& data, const RefineTask& task,
                          const PlannerConfig& config, const std::function<void(const sim::EvalResult&)>& on_simulation) {
-  return RefineGrasp(task.candidate, task.start, task.budget, config.refine, model.hand(), [&](const Candidate& c) {
+  Refinement r = RefineGrasp(task.candidate, task.start, task.budget, config.refine, model.hand(), [&](const Candidate& c) {
     // Culled as the rounds' candidates are: a start the environment blocks is not
     // simulated (the attempt counts against the budget) and scores as no grasp.
     sim::EvalResult r;
@@ -560,6 +561,49 @@ Refinement RunRefineTask(const sim::SimModel& model, sim::SimData& data, const R
     if (on_simulation) on_simulation(r);
     return r;
   });
+  // The distinct ones of the search's grasps, best first: each the best of its
+  // neighbourhood, none the start again without a higher ε, at most as many as are reported.
+  const std::size_t most = std::min(static_cast<std::size_t>(std::max(config.top, 0)), kMaxRefinementFound);
+  const GraspPose start{task.start.X_OH, task.start.joint_values};
+  std::vector<GraspPose> poses;
+  std::vector<SearchGrasp> kept;
+  for (SearchGrasp& g : r.found) {
+    if (kept.size() >= most) break;
+    const GraspPose pose{g.result.X_OH, g.result.joint_values};
+    bool same = g.result.epsilon <= task.start.epsilon && SameGrasp(pose, start, config.distinct);
+    for (std::size_t j = 0; j < poses.size() && !same; ++j) same = SameGrasp(pose, poses[j], config.distinct);
+    if (same) continue;
+    poses.push_back(pose);
+    kept.push_back(std::move(g));
+  }
+  r.found = std::move(kept);
+  return r;
+}
+
+std::optional<std::string> RefinementProblem(const RefineTask& task, const Refinement& refinement,
+                                             const PlannerConfig& config) {
+  const std::string id = task.candidate.id.ToString();
+  if (refinement.candidate.id != task.candidate.id) {
+    return "is of candidate " + refinement.candidate.id.ToString() + ", not the task's " + id;
+  }
+  if (refinement.simulations > task.budget) {
+    return "spent " + std::to_string(refinement.simulations) + " simulations of a budget of " + std::to_string(task.budget);
+  }
+  const std::size_t most = std::min(static_cast<std::size_t>(std::max(config.top, 0)), kMaxRefinementFound);
+  if (refinement.found.size() > std::min(most, refinement.simulations)) {
+    return "found " + std::to_string(refinement.found.size()) + " grasps in " + std::to_string(refinement.simulations) +
+           " simulations, at most " + std::to_string(most) + " are kept";
+  }
+  for (const SearchGrasp& g : refinement.found) {
+    if (g.candidate.id != task.candidate.id || !g.candidate.refined) {
+      return "found a grasp of " + std::string(g.candidate.refined ? "" : "unrefined ") + "candidate " +
+             g.candidate.id.ToString() + ", not of the task's " + id;
+    }
+    if (g.result.status != sim::EvalStatus::kGrasped || !g.result.force_closure) {
+      return "found a grasp that is not force closure";
+    }
+  }
+  return std::nullopt;
 }
 
 void MergeRefinements(PlanResult& ranked, const std::vector<RefineTask>& tasks, const std::vector<Refinement>& refined,
@@ -569,28 +613,43 @@ void MergeRefinements(PlanResult& ranked, const std::vector<RefineTask>& tasks, 
                                 std::to_string(tasks.size()) + " tasks");
   }
   if (tasks.empty()) return;
-  // A refined grasp that came to the same grasp as another reported one (not its origin)
-  // or as a refined grasp already taken would make two distinct grasps one when ranked
+  // A search's grasp that came to the same grasp as another reported one (not its origin)
+  // or as a search's grasp already taken would make two distinct grasps one when ranked
   // again, and the list could lose one of them: it is not taken (its origin stays).
   std::vector<GraspPose> kept;
   for (const Grasp& g : ranked.grasps) kept.push_back({g.result.X_OH, g.result.joint_values});
   std::vector<Evaluation> evaluations = std::move(ranked.evaluations);
   PlanStats stats = std::move(ranked.stats);
+  // Every search's grasps, best first (ties: by task, then as the search ranked them).
+  struct Entry {
+    double epsilon;
+    std::size_t task, k;
+  };
+  std::vector<Entry> entries;
+  constexpr std::size_t kImprovement = std::numeric_limits<std::size_t>::max();
   for (std::size_t i = 0; i < tasks.size(); ++i) {
     const Refinement& r = refined[i];
     ++stats.refined;
     stats.refinement_simulations += r.simulations;
-    if (!r.improved) continue;
-    const GraspPose pose{r.result.X_OH, r.result.joint_values};
+    for (std::size_t k = 0; k < r.found.size(); ++k) entries.push_back({r.found[k].result.epsilon, i, k});
+    // None found but improved (a refinement made without them): the improvement alone.
+    if (r.found.empty() && r.improved) entries.push_back({r.result.epsilon, i, kImprovement});
+  }
+  std::stable_sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.epsilon > b.epsilon; });
+  const std::size_t reported = kept.size();
+  for (const Entry& e : entries) {
+    const Refinement& r = refined[e.task];
+    const SearchGrasp g = e.k == kImprovement ? SearchGrasp{r.candidate, r.result} : r.found[e.k];
+    const GraspPose pose{g.result.X_OH, g.result.joint_values};
     bool duplicates = false;
     for (std::size_t j = 0; j < kept.size() && !duplicates; ++j) {
-      duplicates = j != tasks[i].grasp && SameGrasp(pose, kept[j], config.distinct);
+      duplicates = (j >= reported || j != tasks[e.task].grasp) && SameGrasp(pose, kept[j], config.distinct);
     }
     if (duplicates) continue;
     kept.push_back(pose);
-    ++stats.refined_improved;
-    stats.best_epsilon = std::max(stats.best_epsilon, r.result.epsilon);
-    evaluations.push_back({r.candidate, r.result});
+    if ((e.k == 0 || e.k == kImprovement) && r.improved) ++stats.refined_improved;
+    stats.best_epsilon = std::max(stats.best_epsilon, g.result.epsilon);
+    evaluations.push_back({g.candidate, g.result});
   }
   ranked = RankAndCluster(std::move(evaluations), std::move(stats), config);
 }

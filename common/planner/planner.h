@@ -191,7 +191,8 @@ struct PlanStats {
   bool budget_reached = false;  ///< max_simulations cut the plan short
   /// Refinement (PlannerConfig::refine): grasps refined, of them improved and taken (an
   /// improvement that lands on another reported grasp is dropped: ranked again, the two
-  /// would be one), simulations spent (not in `simulated`, which counts the rounds').
+  /// would be one), simulations spent (not in `simulated`, which counts the rounds'). The
+  /// searches' other distinct grasps are ranked too (MergeRefinements).
   std::size_t refined = 0;
   std::size_t refined_improved = 0;
   std::size_t refinement_simulations = 0;
@@ -445,17 +446,34 @@ struct RefineTask {
 /// ranked.stats.simulated, shared out evenly, the first grasps getting the remainder.
 std::vector<RefineTask> RefineTasks(const PlanResult& ranked, const PlannerConfig& config);
 
+/// The most grasps one refinement passes on (Refinement::found after RunRefineTask).
+inline constexpr std::size_t kMaxRefinementFound = 64;
+
 /// Runs one task on `data` (RefineGrasp with EvaluateCandidate; a start the culler blocks
-/// is not simulated, counts against the budget and scores as no grasp). `on_simulation`,
-/// if set, is called after each simulation with its result. Deterministic.
+/// is not simulated, counts against the budget and scores as no grasp), and keeps of the
+/// search's force-closure grasps (Refinement::found) the distinct ones (config.distinct),
+/// best first: each the best of those within the tolerances of it, none within them of
+/// the start without a higher ε, at most min(config.top, kMaxRefinementFound).
+/// `on_simulation`, if set, is called after each simulation with its result. Deterministic.
 Refinement RunRefineTask(const sim::SimModel& model, sim::SimData& data, const RefineTask& task,
                          const PlannerConfig& config,
                          const std::function<void(const sim::EvalResult&)>& on_simulation = {});
 
+/// What is wrong with `refinement` as the outcome of `task` (RunRefineTask with `config`),
+/// as a phrase to follow "grasp N" ("is of candidate 0/4/0, not the task's 0/3/1"), or
+/// nothing: another candidate's, more simulations than the budget, found grasps more
+/// than the simulations or than RunRefineTask keeps, or of another candidate, unmarked
+/// or not force closure. For the services that take refinements from sim workers.
+std::optional<std::string> RefinementProblem(const RefineTask& task, const Refinement& refinement,
+                                             const PlannerConfig& config);
+
 /// Takes the refinements (refined[i] of tasks[i]) into `ranked`: counts them, adds the
-/// improved ones as evaluations (unless one lands within the distinct tolerances of
-/// another reported grasp or of a refined grasp taken before: ranked again, the two would
-/// be one), and ranks and clusters again.
+/// grasps their searches found (Refinement::found, all of them best first, ties by task)
+/// as evaluations — unless one lands within the distinct tolerances of another reported
+/// grasp than its task's or of a search's grasp taken before: ranked again, the two would
+/// be one — and ranks and clusters again (a refinement with none found but improved, as
+/// an older sim worker sends, adds its improvement alone). stats.refined_improved counts
+/// the tasks whose improvement (found[0]) was taken.
 void MergeRefinements(PlanResult& ranked, const std::vector<RefineTask>& tasks, const std::vector<Refinement>& refined,
                       const PlannerConfig& config);
 

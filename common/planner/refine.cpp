@@ -123,6 +123,7 @@ struct Search {
   Refinement best;
   double best_score;
   std::exception_ptr error;
+  std::vector<SearchGrasp> found = {};  // force closure, in the order simulated
 
   double operator()(const std::vector<double>& x) {
     bool zero = true;
@@ -141,6 +142,7 @@ struct Search {
       throw nlopt::forced_stop();
     }
     const double s = Score(r);
+    if (s < kNotForceClosure) found.push_back({c, r});
     if (s < best_score) {  // strictly better: the first of equals stays
       best_score = s;
       best.improved = true;
@@ -196,6 +198,9 @@ Refinement RefineGrasp(const Candidate& from, const sim::EvalResult& start, std:
   }
   if (search.error) std::rethrow_exception(search.error);
   search.best.simulations = search.simulations;
+  search.best.found = std::move(search.found);
+  std::stable_sort(search.best.found.begin(), search.best.found.end(),
+                   [](const SearchGrasp& a, const SearchGrasp& b) { return a.result.epsilon > b.result.epsilon; });
   return search.best;
 }
 

@@ -72,12 +72,24 @@ inline constexpr int kRefineVariables = 7;  // du, dv, dstandoff, roll, tilt_u, 
 Candidate RefinedCandidate(const Candidate& from, const double* x, const RefineConfig& config,
                            const hand::HandModel& hand);
 
+/// A start pose a search simulated, and its simulation.
+struct SearchGrasp {
+  Candidate candidate;  ///< refined set, the id of the candidate searched from
+  sim::EvalResult result;
+};
+
 /// One grasp's refinement.
 struct Refinement {
   bool improved = false;       ///< a start pose with a higher ε (force closure) was found
   Candidate candidate;         ///< the best found (`from` when not improved)
   sim::EvalResult result;      ///< its simulation
   std::size_t simulations = 0;  ///< simulations spent (<= the budget given)
+  /// Force-closure grasps the search simulated, best first (ε descending, ties in the
+  /// order simulated; the best, when improved, is the first): RefineGrasp returns all of
+  /// them, RunRefineTask (planner.h) the distinct ones. They are real simulations of the
+  /// budget, and the planner ranks them with the rest: a search's second-best grasp, if
+  /// distinct, is a grasp too.
+  std::vector<SearchGrasp> found;
 };
 
 /// Refines one force-closure grasp: `from` and its simulation `start` (request: the

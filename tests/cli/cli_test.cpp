@@ -381,7 +381,7 @@ TEST(CliTest, PlanRefineMarksRefinedGraspsThatEvaluateReproduces) {
     EXPECT_EQ(alone.epsilon(), g.epsilon()) << g.candidate();
     EXPECT_EQ(alone.spread(), g.result().spread()) << g.candidate();
   }
-  EXPECT_EQ(static_cast<std::uint32_t>(refined) > 0, plan.stats().refined_improved() > 0);
+  EXPECT_GT(refined, 0) << "no refined grasp to check";
   const auto bad = RunCommand(kCli + " plan " + Quote(mesh.string()) + " --no-cache --refine-algorithm newton");
   EXPECT_NE(bad.exit_code, 0);
 }

@@ -166,7 +166,7 @@ TEST_F(MessagesDdsTest, OneOfEachTypeRoundTrips) {
                                           EXPECT_EQ(w.refinements[0].start.volume, 1e-3);
                                         });
   const SimResultsOut refinements(SimResults{job.job_id, "w1", 10, 1, 7, {}, 0.5,
-                                             {pipeline::RefineResult{3, {true, refined, SomeResult(), 25}}}});
+                                             {pipeline::RefineResult{3, {true, refined, SomeResult(), 25, {}}}}});
   RoundTrip<dtgrasp_msg_SimResults>(dtgrasp_msg_SimResults_desc, dtgrasp_msg_SIM_RESULTS_TOPIC,
                                     transport::qos::Results(), refinements.sample(),
                                     [&](const dtgrasp_msg_SimResults& s) {

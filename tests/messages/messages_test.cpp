@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -516,6 +517,39 @@ TEST(WorkTest, RefinementBatchesAndTheirRefinementsRoundTripBitForBit) {
     EXPECT_EQ(b.candidate.refined, a.candidate.refined);
     ExpectSame(b.candidate, a.candidate);
     ExpectSame(b.result, a.result);
+    // The grasps its search found, in order, bit for bit.
+    ASSERT_EQ(b.found.size(), a.found.size());
+    for (std::size_t k = 0; k < a.found.size(); ++k) {
+      ExpectSame(b.found[k].candidate, a.found[k].candidate);
+      ExpectSame(b.found[k].result, a.found[k].result);
+    }
+  }
+  // A refinement that found two or more, and where its grasps start in SimResults.found.
+  std::size_t q = 0, at = 0;
+  while (q < r.refinements.size() && r.refinements[q].refinement.found.size() < 2) at += r.refinements[q++].refinement.found.size();
+  ASSERT_LT(q, r.refinements.size()) << "no search of the box found two grasps to test on";
+  {
+    // A found grasp of no refinement, out of order, unmarked, or not force closure.
+    const auto bad_found = [&](const std::function<void(std::vector<dtgrasp_msg_FoundGrasp>&)>& change) {
+      dtgrasp_msg_SimResults sample = rout.sample();
+      std::vector<dtgrasp_msg_FoundGrasp> found(sample.found._buffer, sample.found._buffer + sample.found._length);
+      change(found);
+      sample.found = transport::Borrow<dds_sequence_dtgrasp_msg_FoundGrasp>(found);
+      return DecodeSimResults(sample);
+    };
+    const std::string first = "SimResults.found[" + std::to_string(at) + "]";
+    const std::string second = "SimResults.found[" + std::to_string(at + 1) + "]";
+    DTGRASP_EXPECT_THROWS_MESSAGE(bad_found([&](auto& f) { f[at].refinement = 7; }), BadSample,
+                                  first + ".refinement = 7 is not one of the 2 refinements");
+    DTGRASP_EXPECT_THROWS_MESSAGE(bad_found([&](auto& f) { std::swap(f[at], f[at + 1]); }), BadSample,
+                                  second + " is out of order");
+    DTGRASP_EXPECT_THROWS_MESSAGE(bad_found([&](auto& f) { f[at + 1].candidate.refined = false; }), BadSample,
+                                  second + ".candidate is not marked refined");
+    DTGRASP_EXPECT_THROWS_MESSAGE(bad_found([&](auto& f) { f[at + 1].result.force_closure = false; }), BadSample,
+                                  second + ".result is not a force-closure grasp");
+    SimResults many = r;
+    many.refinements[q].refinement.found.resize(planner::kMaxRefinementFound + 1, r.refinements[q].refinement.found[0]);
+    EXPECT_THROW(SimResultsOut{many}, std::length_error);
   }
   dtgrasp_msg_SimResults rbad = rout.sample();
   std::vector<dtgrasp_msg_RefinedGrasp> refined(rbad.refinements._buffer,

@@ -438,8 +438,9 @@ TEST(PipelineTest, ResultsForUnknownJobsRoundsAndCandidatesAreRejectedNotCounted
 }
 
 // The refinement round comes after the last round, one task a batch; a refinement of
-// no task, of another candidate or over its task's budget is refused, and only the
-// last task's refinement completes the job.
+// no task, of another candidate or over its task's budget, or passing on grasps of
+// another candidate, not force closure or too many, is refused, and only the last
+// task's refinement completes the job.
 TEST(PipelineTest, RefinementsOfNoTaskAnotherCandidateOrOverBudgetAreRejected) {
   const Scene& sphere = GetScene("sphere");
   const planner::PlannerConfig config = Config(planner::Mode::kLevel, 0, 2);
@@ -485,12 +486,32 @@ TEST(PipelineTest, RefinementsOfNoTaskAnotherCandidateOrOverBudgetAreRejected) {
   bad.refinement.candidate.id.point += 1;
   r = coordinator.OnRefinements("w", "s", a.round, a.batch, a.epoch, {bad}, now);
   EXPECT_EQ(r.rejected, 1u);
-  EXPECT_NE(r.problem.find("is candidate"), std::string::npos) << r.problem;
+  EXPECT_NE(r.problem.find("is of candidate"), std::string::npos) << r.problem;
   bad = good[0];
   bad.refinement.simulations = b.refinements[0].budget + 1;
   r = coordinator.OnRefinements("w", "s", a.round, a.batch, a.epoch, {bad}, now);
   EXPECT_EQ(r.rejected, 1u);
   EXPECT_NE(r.problem.find("simulations of a budget of"), std::string::npos) << r.problem;
+  // A found grasp of another candidate, not force closure, or more than it may pass on.
+  planner::SearchGrasp found{b.refinements[0].candidate, b.refinements[0].start};
+  found.candidate.refined = true;
+  bad = good[0];
+  bad.refinement.found = {found};
+  bad.refinement.found[0].candidate.id.point += 1;
+  r = coordinator.OnRefinements("w", "s", a.round, a.batch, a.epoch, {bad}, now);
+  EXPECT_EQ(r.rejected, 1u);
+  EXPECT_NE(r.problem.find("found a grasp of candidate"), std::string::npos) << r.problem;
+  bad = good[0];
+  bad.refinement.found = {found};
+  bad.refinement.found[0].result.force_closure = false;
+  r = coordinator.OnRefinements("w", "s", a.round, a.batch, a.epoch, {bad}, now);
+  EXPECT_EQ(r.rejected, 1u);
+  EXPECT_NE(r.problem.find("found a grasp that is not force closure"), std::string::npos) << r.problem;
+  bad = good[0];
+  bad.refinement.found.assign(bad.refinement.simulations + 1, found);
+  r = coordinator.OnRefinements("w", "s", a.round, a.batch, a.epoch, {bad}, now);
+  EXPECT_EQ(r.rejected, 1u);
+  EXPECT_NE(r.problem.find(" simulations, at most "), std::string::npos) << r.problem;
   r = coordinator.OnRefinements("w", "s", a.round - 1, a.batch, a.epoch, good, now);
   EXPECT_EQ(r.rejected, 1u);
   EXPECT_NE(r.problem.find("is not its refinement round"), std::string::npos) << r.problem;
@@ -593,7 +614,7 @@ TEST(PipelineTest, CollectorWaitsForTheReportsRefinementsAndChecksTheyFitItsRank
   EXPECT_TRUE(p.ready);
   EXPECT_EQ(p.refinement_simulations, 3u);
   DTGRASP_EXPECT_THROWS_MESSAGE(collector.Finish("j"), std::runtime_error,
-                                "the refinement of grasp 0 is of candidate 0/4/0, the ranker's grasp is 0/3/1");
+                                "the refinement of grasp 0 is of candidate 0/4/0, not the task's 0/3/1");
   collector.Reset("j");
   EXPECT_EQ(collector.Progress("j")->refined, 0u);
   collector.OnResults("j", 1, {e});
@@ -604,7 +625,7 @@ TEST(PipelineTest, CollectorWaitsForTheReportsRefinementsAndChecksTheyFitItsRank
   collector.OnRefinements("j", 2, {spendthrift});
   ASSERT_TRUE(collector.Progress("j")->ready);
   DTGRASP_EXPECT_THROWS_MESSAGE(collector.Finish("j"), std::runtime_error,
-                                "the refinement of grasp 0 spent 13 simulations, the ranker's task has 12");
+                                "the refinement of grasp 0 spent 13 simulations of a budget of 12");
   report.refine_tasks = 2;
   collector.OnReport(report);
   collector.OnRefinements("j", 2, {RefineResult{1, {}}});

@@ -70,13 +70,24 @@ TEST(RefineGrasp, NeverWorseAndWithinItsBudgetExactly) {
   for (std::size_t budget : {0u, 1u, 7u, 25u}) {
     for (std::size_t i = 0; i < 4; ++i) {
       const Grasp& g = plan.grasps[i];
-      std::size_t calls = 0;
+      std::size_t calls = 0, force_closure = 0;
       const Refinement r = RefineGrasp(g.candidate, g.result, budget, config.refine, scene.model->hand(),
                                        [&](const Candidate& c) {
                                          ++calls;
-                                         return EvaluateCandidate(*scene.model, data, c, config);
+                                         sim::EvalResult e = EvaluateCandidate(*scene.model, data, c, config);
+                                         force_closure += e.status == sim::EvalStatus::kGrasped && e.force_closure;
+                                         return e;
                                        });
       EXPECT_EQ(r.simulations, calls);
+      // Found: every force-closure simulation, best first; the improvement is the first.
+      EXPECT_EQ(r.found.size(), force_closure);
+      for (std::size_t k = 1; k < r.found.size(); ++k) EXPECT_GE(r.found[k - 1].result.epsilon, r.found[k].result.epsilon);
+      for (const SearchGrasp& f : r.found) EXPECT_TRUE(f.candidate.refined && f.result.force_closure);
+      if (r.improved) {
+        ASSERT_FALSE(r.found.empty());
+        EXPECT_EQ(r.found[0].candidate.X_OH.matrix(), r.candidate.X_OH.matrix());
+        testing::ExpectBitwiseEqual(r.found[0].result, r.result);
+      }
       EXPECT_LE(r.simulations, budget);
       ASSERT_TRUE(r.result.force_closure);
       EXPECT_GE(r.result.epsilon, g.epsilon) << "budget " << budget << ", grasp " << i;
@@ -115,7 +126,7 @@ TEST(PlanWithRefinement, BetterGraspsTheBudgetKeptAndTheSameOnOneAndTwoThreads) 
   for (std::size_t i = 0; i < plain.grasps.size(); ++i) EXPECT_GE(refined.grasps[i].epsilon, plain.grasps[i].epsilon) << i;
   std::size_t marked = 0;
   for (const Grasp& g : refined.grasps) marked += g.candidate.refined ? 1 : 0;
-  EXPECT_EQ(marked > 0, refined.stats.refined_improved > 0);
+  EXPECT_GT(marked, 0u);
   // Each re-evaluates bit for bit from its request.
   sim::SimData data(*scene.model);
   for (const Grasp& g : refined.grasps) {
@@ -134,6 +145,69 @@ TEST(PlanWithRefinement, BetterGraspsTheBudgetKeptAndTheSameOnOneAndTwoThreads) 
       EXPECT_EQ(again.grasps[i].candidate.X_OH.matrix(), refined.grasps[i].candidate.X_OH.matrix()) << i;
     }
   }
+}
+
+// A search's other grasps are grasps too: the task keeps the distinct ones, and the plan
+// ranks them with the rest without making two distinct grasps one.
+TEST(PlanWithRefinement, TheSearchesOtherDistinctGraspsAreRankedToo) {
+  const fixture::PlannedScene& scene = fixture::GetPlannedScene("mug");
+  PlannerConfig config = Config(3);
+  config.top = 8;
+  PlannerConfig rounds = config;
+  rounds.refine.top = 0;
+  const PlanResult plain = Plan(*scene.model, scene.tree, rounds);
+  const std::vector<RefineTask> tasks = RefineTasks(plain, config);
+  ASSERT_EQ(tasks.size(), 3u);
+  sim::SimData data(*scene.model);
+  std::vector<Refinement> refined;
+  std::size_t found = 0;
+  for (const RefineTask& t : tasks) {
+    const Refinement& r = refined.emplace_back(RunRefineTask(*scene.model, data, t, config));
+    const GraspPose start{t.start.X_OH, t.start.joint_values};
+    EXPECT_LE(r.found.size(), 8u);  // config.top
+    found += r.found.size();
+    for (std::size_t k = 0; k < r.found.size(); ++k) {
+      const SearchGrasp& f = r.found[k];
+      const GraspPose pose{f.result.X_OH, f.result.joint_values};
+      EXPECT_TRUE(f.result.epsilon > t.start.epsilon || !SameGrasp(pose, start, config.distinct)) << k;
+      for (std::size_t j = 0; j < k; ++j) {
+        EXPECT_FALSE(SameGrasp(pose, {r.found[j].result.X_OH, r.found[j].result.joint_values}, config.distinct));
+        EXPECT_GE(r.found[j].result.epsilon, f.result.epsilon);
+      }
+      testing::ExpectBitwiseEqual(EvaluateCandidate(*scene.model, data, f.candidate, config), f.result);
+    }
+  }
+  std::size_t improved = 0;
+  for (const Refinement& r : refined) improved += r.improved ? 1 : 0;
+  ASSERT_GT(found, improved) << "the searches found nothing but their improvements: nothing to test";
+  PlanResult merged = plain;
+  MergeRefinements(merged, tasks, refined, config);
+  // Distinct stays distinct, and more than the improvements came from refinement.
+  for (std::size_t i = 0; i < merged.grasps.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      EXPECT_FALSE(SameGrasp({merged.grasps[i].result.X_OH, merged.grasps[i].result.joint_values},
+                             {merged.grasps[j].result.X_OH, merged.grasps[j].result.joint_values}, config.distinct));
+    }
+  std::size_t marked = 0;
+  for (const Grasp& g : merged.grasps) marked += g.candidate.refined ? 1 : 0;
+  EXPECT_GT(marked, merged.stats.refined_improved);
+  for (std::size_t i = 0; i < std::min(plain.grasps.size(), merged.grasps.size()); ++i) {
+    EXPECT_GE(merged.grasps[i].epsilon, plain.grasps[i].epsilon) << i;
+  }
+  // What Plan does.
+  const PlanResult planned = Plan(*scene.model, scene.tree, config);
+  ASSERT_EQ(planned.grasps.size(), merged.grasps.size());
+  for (std::size_t i = 0; i < merged.grasps.size(); ++i) {
+    EXPECT_EQ(planned.grasps[i].epsilon, merged.grasps[i].epsilon) << i;
+  }
+  // A refinement without them (an older sim worker's) adds its improvement alone.
+  std::vector<Refinement> bare = refined;
+  for (Refinement& r : bare) r.found.clear();
+  PlanResult alone = plain;
+  MergeRefinements(alone, tasks, bare, config);
+  EXPECT_EQ(alone.evaluations.size(), plain.evaluations.size() + alone.stats.refined_improved);
+  EXPECT_GT(alone.stats.refined_improved, 0u);
+  EXPECT_LE(alone.stats.refined_improved, improved);
 }
 
 TEST(PlanWithRefinement, ATotalBudgetCountsTheRefinementToo) {
