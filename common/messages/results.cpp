@@ -135,13 +135,13 @@ SimResultsOut::SimResultsOut(const SimResults& r) {
   }
   sample_.refinements = Borrow<dds_sequence_dtgrasp_msg_RefinedGrasp>(refinements_);
   std::size_t found = 0;
-  for (const pipeline::RefineResult& in : r.refinements) {
-    if (in.refinement.found.size() > planner::kMaxRefinementFound) {
-      throw std::length_error("SimResults.refinements: " + std::to_string(in.refinement.found.size()) +
-                              " grasps found by one refinement, at most " +
+  for (std::size_t i = 0; i < r.refinements.size(); ++i) {
+    const std::size_t n = r.refinements[i].refinement.found.size();
+    if (n > planner::kMaxRefinementFound) {
+      throw std::length_error(At("SimResults.refinements", i) + ".found: " + std::to_string(n) + " grasps, at most " +
                               std::to_string(planner::kMaxRefinementFound));
     }
-    found += in.refinement.found.size();
+    found += n;
   }
   found_results_.reserve(found);  // the samples point into them
   found_.resize(found);

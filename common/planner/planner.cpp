@@ -531,12 +531,15 @@ PlannerConfig RoundsConfig(const PlannerConfig& config) {
 
 std::vector<RefineTask> RefineTasks(const PlanResult& ranked, const PlannerConfig& config) {
   const RefineConfig& rc = config.refine;
-  const std::size_t k = std::min(static_cast<std::size_t>(std::max(rc.top, 0)), ranked.grasps.size());
+  std::size_t k = std::min(static_cast<std::size_t>(std::max(rc.top, 0)), ranked.grasps.size());
   std::vector<RefineTask> tasks;
   if (k == 0) return tasks;
   std::size_t budget = k * rc.per_grasp;
   if (config.max_simulations > 0) {
     budget = std::min(budget, config.max_simulations - std::min(config.max_simulations, ranked.stats.simulated));
+    // A search of fewer simulations than it has variables cannot try each once: a small
+    // budget refines fewer grasps (at least one), each with as many as that.
+    k = std::max<std::size_t>(1, std::min(k, budget / kRefineVariables));
   }
   for (std::size_t i = 0; i < k; ++i) {
     const Grasp& g = ranked.grasps[i];
@@ -561,8 +564,9 @@ Refinement RunRefineTask(const sim::SimModel& model, sim::SimData& data, const R
     if (on_simulation) on_simulation(r);
     return r;
   });
-  // The distinct ones of the search's grasps, best first: each the best of its
-  // neighbourhood, none the start again without a higher ε, at most as many as are reported.
+  // The distinct ones of the search's grasps, best first (leader clustering): each kept
+  // unless within the tolerances of one kept before, or of the start without a higher ε;
+  // at most as many as are reported.
   const std::size_t most = std::min(static_cast<std::size_t>(std::max(config.top, 0)), kMaxRefinementFound);
   const GraspPose start{task.start.X_OH, task.start.joint_values};
   std::vector<GraspPose> poses;
@@ -590,15 +594,19 @@ std::optional<std::string> RefinementProblem(const RefineTask& task, const Refin
     return "spent " + std::to_string(refinement.simulations) + " simulations of a budget of " + std::to_string(task.budget);
   }
   const std::size_t most = std::min(static_cast<std::size_t>(std::max(config.top, 0)), kMaxRefinementFound);
-  if (refinement.found.size() > std::min(most, refinement.simulations)) {
+  if (refinement.found.size() > refinement.simulations) {
     return "found " + std::to_string(refinement.found.size()) + " grasps in " + std::to_string(refinement.simulations) +
-           " simulations, at most " + std::to_string(most) + " are kept";
+           " simulations";
+  }
+  if (refinement.found.size() > most) {
+    return "found " + std::to_string(refinement.found.size()) + " grasps, at most " + std::to_string(most) +
+           " are kept";
   }
   for (const SearchGrasp& g : refinement.found) {
-    if (g.candidate.id != task.candidate.id || !g.candidate.refined) {
-      return "found a grasp of " + std::string(g.candidate.refined ? "" : "unrefined ") + "candidate " +
-             g.candidate.id.ToString() + ", not of the task's " + id;
+    if (g.candidate.id != task.candidate.id) {
+      return "found a grasp of candidate " + g.candidate.id.ToString() + ", not of the task's " + id;
     }
+    if (!g.candidate.refined) return "found a grasp not marked refined";
     if (g.result.status != sim::EvalStatus::kGrasped || !g.result.force_closure) {
       return "found a grasp that is not force closure";
     }
@@ -641,13 +649,17 @@ void MergeRefinements(PlanResult& ranked, const std::vector<RefineTask>& tasks, 
     const Refinement& r = refined[e.task];
     const SearchGrasp g = e.k == kImprovement ? SearchGrasp{r.candidate, r.result} : r.found[e.k];
     const GraspPose pose{g.result.X_OH, g.result.joint_values};
+    // Only the task's improvement may take its origin's place: another grasp of the
+    // search near the origin would free the origin's cluster, whose members could then
+    // take reported grasps in.
+    const bool improvement = (e.k == 0 || e.k == kImprovement) && r.improved;
     bool duplicates = false;
     for (std::size_t j = 0; j < kept.size() && !duplicates; ++j) {
-      duplicates = (j >= reported || j != tasks[e.task].grasp) && SameGrasp(pose, kept[j], config.distinct);
+      duplicates = (j >= reported || j != tasks[e.task].grasp || !improvement) && SameGrasp(pose, kept[j], config.distinct);
     }
     if (duplicates) continue;
     kept.push_back(pose);
-    if ((e.k == 0 || e.k == kImprovement) && r.improved) ++stats.refined_improved;
+    if (improvement) ++stats.refined_improved;
     stats.best_epsilon = std::max(stats.best_epsilon, g.result.epsilon);
     evaluations.push_back({g.candidate, g.result});
   }

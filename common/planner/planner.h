@@ -190,9 +190,10 @@ struct PlanStats {
   bool greedy_stopped = false;  ///< greedy reached the threshold before the last level
   bool budget_reached = false;  ///< max_simulations cut the plan short
   /// Refinement (PlannerConfig::refine): grasps refined, of them improved and taken (an
-  /// improvement that lands on another reported grasp is dropped: ranked again, the two
-  /// would be one), simulations spent (not in `simulated`, which counts the rounds'). The
-  /// searches' other distinct grasps are ranked too (MergeRefinements).
+  /// improvement that lands on another reported grasp, or on a search's grasp taken
+  /// before, is dropped: ranked again, the two would be one), simulations spent (not in
+  /// `simulated`, which counts the rounds'). The searches' other distinct grasps are
+  /// ranked too (MergeRefinements).
   std::size_t refined = 0;
   std::size_t refined_improved = 0;
   std::size_t refinement_simulations = 0;
@@ -444,6 +445,9 @@ struct RefineTask {
 /// The tasks of refining `ranked`'s best config.refine.top grasps (RankAndCluster's
 /// result): refinement's budget, top x per_grasp or what the total budget leaves after
 /// ranked.stats.simulated, shared out evenly, the first grasps getting the remainder.
+/// Under a total budget that leaves fewer than kRefineVariables simulations a grasp,
+/// fewer grasps are refined (at least one), each with that many: a search of fewer
+/// cannot try each of its variables once.
 std::vector<RefineTask> RefineTasks(const PlanResult& ranked, const PlannerConfig& config);
 
 /// The most grasps one refinement passes on (Refinement::found after RunRefineTask).
@@ -452,8 +456,8 @@ inline constexpr std::size_t kMaxRefinementFound = 64;
 /// Runs one task on `data` (RefineGrasp with EvaluateCandidate; a start the culler blocks
 /// is not simulated, counts against the budget and scores as no grasp), and keeps of the
 /// search's force-closure grasps (Refinement::found) the distinct ones (config.distinct),
-/// best first: each the best of those within the tolerances of it, none within them of
-/// the start without a higher ε, at most min(config.top, kMaxRefinementFound).
+/// best first: each kept unless within the tolerances of one kept before, or of the
+/// start without a higher ε; at most min(config.top, kMaxRefinementFound).
 /// `on_simulation`, if set, is called after each simulation with its result. Deterministic.
 Refinement RunRefineTask(const sim::SimModel& model, sim::SimData& data, const RefineTask& task,
                          const PlannerConfig& config,
@@ -469,9 +473,10 @@ std::optional<std::string> RefinementProblem(const RefineTask& task, const Refin
 
 /// Takes the refinements (refined[i] of tasks[i]) into `ranked`: counts them, adds the
 /// grasps their searches found (Refinement::found, all of them best first, ties by task)
-/// as evaluations — unless one lands within the distinct tolerances of another reported
-/// grasp than its task's or of a search's grasp taken before: ranked again, the two would
-/// be one — and ranks and clusters again (a refinement with none found but improved, as
+/// as evaluations — unless one lands within the distinct tolerances of a reported grasp
+/// (only a task's improvement, found[0], may land on the task's own grasp, which it then
+/// replaces) or of a search's grasp taken before: ranked again, the two would be one —
+/// and ranks and clusters again (a refinement with none found but improved, as
 /// an older sim worker sends, adds its improvement alone). stats.refined_improved counts
 /// the tasks whose improvement (found[0]) was taken.
 void MergeRefinements(PlanResult& ranked, const std::vector<RefineTask>& tasks, const std::vector<Refinement>& refined,

@@ -165,8 +165,12 @@ TEST_F(MessagesDdsTest, OneOfEachTypeRoundTrips) {
                                           EXPECT_EQ(w.refinements[0].budget, 25u);
                                           EXPECT_EQ(w.refinements[0].start.volume, 1e-3);
                                         });
-  const SimResultsOut refinements(SimResults{job.job_id, "w1", 10, 1, 7, {}, 0.5,
-                                             {pipeline::RefineResult{3, {true, refined, SomeResult(), 25, {}}}}});
+  sim::EvalResult closure = SomeResult();
+  closure.force_closure = true;
+  closure.epsilon = 0.375;
+  const SimResultsOut refinements(
+      SimResults{job.job_id, "w1", 10, 1, 7, {}, 0.5,
+                 {pipeline::RefineResult{3, {true, refined, SomeResult(), 25, {{refined, closure}}}}}});
   RoundTrip<dtgrasp_msg_SimResults>(dtgrasp_msg_SimResults_desc, dtgrasp_msg_SIM_RESULTS_TOPIC,
                                     transport::qos::Results(), refinements.sample(),
                                     [&](const dtgrasp_msg_SimResults& s) {
@@ -174,6 +178,10 @@ TEST_F(MessagesDdsTest, OneOfEachTypeRoundTrips) {
                                       ASSERT_EQ(r.refinements.size(), 1u);
                                       EXPECT_TRUE(r.refinements[0].refinement.candidate.refined);
                                       EXPECT_EQ(r.refinements[0].refinement.simulations, 25u);
+                                      ASSERT_EQ(r.refinements[0].refinement.found.size(), 1u);
+                                      EXPECT_EQ(r.refinements[0].refinement.found[0].result.epsilon, 0.375);
+                                      EXPECT_EQ(r.refinements[0].refinement.found[0].result.contacts.at(0).link_name,
+                                                "finger_1_dist");
                                     });
   const WorkerStatus worker{"w1", "localhost", ::getpid(), 2, 1, 1, WorkerState::kBusy, job.job_id, 1, 2, 3.5, 4, 5};
   RoundTrip<dtgrasp_msg_WorkerStatus>(dtgrasp_msg_WorkerStatus_desc, dtgrasp_msg_WORKER_STATUS_TOPIC,

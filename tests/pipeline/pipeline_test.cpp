@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -231,7 +232,7 @@ TEST(PipelineTest, OneWorkerGivesPlansResult) {
 // Full mode, 20 simulations in all, the best 8 of 10 distinct grasps refined: 30% of 20
 // leaves refinement 6 simulations for 8 tasks.
 planner::PlannerConfig TinyBudgetRefined() {
-  planner::PlannerConfig c = Config(planner::Mode::kFull, 20, 8);
+  planner::PlannerConfig c = Config(planner::Mode::kFull, 3, 8);
   c.top = 10;
   return c;
 }
@@ -251,7 +252,7 @@ TEST(PipelineTest, WorkersLostStalledDuplicatedAndLateGiveExactlyPlansResultForT
       {"cylinder-greedy-refine", &cylinder, WithUpperLevelsMovedOff(cylinder.tree, 3),
        Config(planner::Mode::kGreedy, 0, 2)},
       {"mug-budget-refine", &mug, mug.tree, Config(planner::Mode::kFull, 200, 4)},
-      // 30% of 20 is 6 simulations for 8 grasps: two tasks get nothing
+      // 30% of 3 keeps refinement nothing: one task, with no simulation
       {"mug-tiny-budget-refine", &mug, mug.tree, TinyBudgetRefined()},
   };
   Faults faults;
@@ -280,12 +281,12 @@ TEST(PipelineTest, WorkersLostStalledDuplicatedAndLateGiveExactlyPlansResultForT
   EXPECT_EQ(small.levels.size(), static_cast<std::size_t>(mug.tree.levels()));
   EXPECT_TRUE(std::any_of(small.levels.begin(), small.levels.end(),
                           [](const planner::LevelStats& l) { return l.simulated == 0; }));
-  // Refinement ran distributed: 3 + 2 + 4 + 8 tasks.
-  EXPECT_EQ(d.refinements, 17u);
+  // Refinement ran distributed: 3 + 2 + 4 + 1 tasks.
+  EXPECT_EQ(d.refinements, 10u);
   const planner::PlanStats& tiny = out.at("mug-tiny-budget-refine").stats;
-  EXPECT_EQ(tiny.simulated + tiny.refinement_simulations, 20u);
-  EXPECT_EQ(tiny.refined, 8u);
-  EXPECT_LT(tiny.refinement_simulations, tiny.refined);  // some task had no simulation
+  EXPECT_EQ(tiny.simulated, 3u);
+  EXPECT_EQ(tiny.refined, 1u);
+  EXPECT_EQ(tiny.refinement_simulations, 0u);
   EXPECT_EQ(out.at("mug-refine").stats.refined, 3u);
   EXPECT_GT(out.at("mug-refine").stats.refined_improved, 0u);
   const planner::PlanStats& budget = out.at("mug-budget-refine").stats;
@@ -477,41 +478,44 @@ TEST(PipelineTest, RefinementsOfNoTaskAnotherCandidateOrOverBudgetAreRejected) {
   ASSERT_EQ(good.size(), 1u);
   EXPECT_LE(good[0].refinement.simulations, b.refinements[0].budget);
 
-  RefineResult bad = good[0];
-  bad.grasp = 7;
-  r = coordinator.OnRefinements("w", "s", a.round, a.batch, a.epoch, {bad}, now);
-  EXPECT_EQ(r.rejected, 1u);
-  EXPECT_NE(r.problem.find("has no grasp 7"), std::string::npos) << r.problem;
-  bad = good[0];
-  bad.refinement.candidate.id.point += 1;
-  r = coordinator.OnRefinements("w", "s", a.round, a.batch, a.epoch, {bad}, now);
-  EXPECT_EQ(r.rejected, 1u);
-  EXPECT_NE(r.problem.find("is of candidate"), std::string::npos) << r.problem;
-  bad = good[0];
-  bad.refinement.simulations = b.refinements[0].budget + 1;
-  r = coordinator.OnRefinements("w", "s", a.round, a.batch, a.epoch, {bad}, now);
-  EXPECT_EQ(r.rejected, 1u);
-  EXPECT_NE(r.problem.find("simulations of a budget of"), std::string::npos) << r.problem;
-  // A found grasp of another candidate, not force closure, or more than it may pass on.
+  // good[0] changed by `change` is refused, the problem naming `expected`.
+  const auto refused = [&](const std::function<void(RefineResult&)>& change, const std::string& expected) {
+    RefineResult bad = good[0];
+    change(bad);
+    r = coordinator.OnRefinements("w", "s", a.round, a.batch, a.epoch, {bad}, now);
+    EXPECT_EQ(r.rejected, 1u) << expected;
+    EXPECT_NE(r.problem.find(expected), std::string::npos) << r.problem;
+  };
+  refused([](RefineResult& x) { x.grasp = 7; }, "has no grasp 7");
+  refused([](RefineResult& x) { x.refinement.candidate.id.point += 1; }, "is of candidate");
+  refused([&](RefineResult& x) { x.refinement.simulations = b.refinements[0].budget + 1; }, "simulations of a budget of");
+  // A found grasp of another candidate, not force closure, unmarked, or more than it may
+  // pass on.
   planner::SearchGrasp found{b.refinements[0].candidate, b.refinements[0].start};
   found.candidate.refined = true;
-  bad = good[0];
-  bad.refinement.found = {found};
-  bad.refinement.found[0].candidate.id.point += 1;
-  r = coordinator.OnRefinements("w", "s", a.round, a.batch, a.epoch, {bad}, now);
-  EXPECT_EQ(r.rejected, 1u);
-  EXPECT_NE(r.problem.find("found a grasp of candidate"), std::string::npos) << r.problem;
-  bad = good[0];
-  bad.refinement.found = {found};
-  bad.refinement.found[0].result.force_closure = false;
-  r = coordinator.OnRefinements("w", "s", a.round, a.batch, a.epoch, {bad}, now);
-  EXPECT_EQ(r.rejected, 1u);
-  EXPECT_NE(r.problem.find("found a grasp that is not force closure"), std::string::npos) << r.problem;
-  bad = good[0];
-  bad.refinement.found.assign(bad.refinement.simulations + 1, found);
-  r = coordinator.OnRefinements("w", "s", a.round, a.batch, a.epoch, {bad}, now);
-  EXPECT_EQ(r.rejected, 1u);
-  EXPECT_NE(r.problem.find(" simulations, at most "), std::string::npos) << r.problem;
+  refused(
+      [&](RefineResult& x) {
+        x.refinement.found = {found};
+        x.refinement.found[0].candidate.id.point += 1;
+      },
+      "found a grasp of candidate");
+  refused(
+      [&](RefineResult& x) {
+        x.refinement.found = {found};
+        x.refinement.found[0].result.force_closure = false;
+      },
+      "found a grasp that is not force closure");
+  refused(
+      [&](RefineResult& x) {
+        x.refinement.found = {found};
+        x.refinement.found[0].candidate.refined = false;
+      },
+      "found a grasp not marked refined");
+  ASSERT_GT(good[0].refinement.simulations, static_cast<std::size_t>(level.top));
+  refused([&](RefineResult& x) { x.refinement.found.assign(static_cast<std::size_t>(level.top) + 1, found); },
+          "found 6 grasps, at most 5 are kept");  // no more than simulated
+  refused([&](RefineResult& x) { x.refinement.found.assign(x.refinement.simulations + 1, found); },
+          " grasps in " + std::to_string(good[0].refinement.simulations) + " simulations");
   r = coordinator.OnRefinements("w", "s", a.round - 1, a.batch, a.epoch, good, now);
   EXPECT_EQ(r.rejected, 1u);
   EXPECT_NE(r.problem.find("is not its refinement round"), std::string::npos) << r.problem;

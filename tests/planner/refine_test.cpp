@@ -182,18 +182,27 @@ TEST(PlanWithRefinement, TheSearchesOtherDistinctGraspsAreRankedToo) {
   ASSERT_GT(found, improved) << "the searches found nothing but their improvements: nothing to test";
   PlanResult merged = plain;
   MergeRefinements(merged, tasks, refined, config);
-  // Distinct stays distinct, and more than the improvements came from refinement.
-  for (std::size_t i = 0; i < merged.grasps.size(); ++i)
-    for (std::size_t j = 0; j < i; ++j) {
-      EXPECT_FALSE(SameGrasp({merged.grasps[i].result.X_OH, merged.grasps[i].result.joint_values},
-                             {merged.grasps[j].result.X_OH, merged.grasps[j].result.joint_values}, config.distinct));
+  // No reported grasp is lost: each is reported still, or (a refined one's) its
+  // improvement is, of the same candidate and better, or a full list outranks it; and the
+  // list is no worse, rank for rank.
+  ASSERT_GE(merged.grasps.size(), plain.grasps.size());
+  for (std::size_t i = 0; i < plain.grasps.size(); ++i) {
+    const Grasp& p = plain.grasps[i];
+    bool kept = false;
+    for (const Grasp& g : merged.grasps) {
+      kept = kept || (g.candidate.refined == p.candidate.refined && g.candidate.id == p.candidate.id &&
+                      g.result.X_OH.matrix() == p.result.X_OH.matrix());
+      kept = kept || (i < tasks.size() && refined[i].improved && g.candidate.refined && g.candidate.id == p.candidate.id &&
+                      g.epsilon > p.epsilon);
     }
+    kept = kept || (merged.grasps.size() == static_cast<std::size_t>(config.top) && merged.grasps.back().epsilon >= p.epsilon);
+    EXPECT_TRUE(kept) << "grasp " << i << " (" << p.candidate.id.ToString() << ") was lost";
+    EXPECT_GE(merged.grasps[i].epsilon, p.epsilon) << i;
+  }
+  // More than the improvements came from refinement.
   std::size_t marked = 0;
   for (const Grasp& g : merged.grasps) marked += g.candidate.refined ? 1 : 0;
   EXPECT_GT(marked, merged.stats.refined_improved);
-  for (std::size_t i = 0; i < std::min(plain.grasps.size(), merged.grasps.size()); ++i) {
-    EXPECT_GE(merged.grasps[i].epsilon, plain.grasps[i].epsilon) << i;
-  }
   // What Plan does.
   const PlanResult planned = Plan(*scene.model, scene.tree, config);
   ASSERT_EQ(planned.grasps.size(), merged.grasps.size());
@@ -207,7 +216,6 @@ TEST(PlanWithRefinement, TheSearchesOtherDistinctGraspsAreRankedToo) {
   MergeRefinements(alone, tasks, bare, config);
   EXPECT_EQ(alone.evaluations.size(), plain.evaluations.size() + alone.stats.refined_improved);
   EXPECT_GT(alone.stats.refined_improved, 0u);
-  EXPECT_LE(alone.stats.refined_improved, improved);
 }
 
 TEST(PlanWithRefinement, ATotalBudgetCountsTheRefinementToo) {

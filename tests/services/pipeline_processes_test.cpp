@@ -79,18 +79,18 @@ TEST_F(PipelineProcessesTest, GraspSetEqualsPlanWithOneTwoAndThreeWorkers) {
     EXPECT_GT(set->stats.refined_improved, 0u);
     ExpectEqualsPlan(*set, "mug", config);
   }
-  // A budget that leaves some refinement tasks no simulation: they go out and come back
-  // all the same (their refinement is the start).
+  // A budget that leaves refinement no simulation: its one task goes out and comes back
+  // all the same (its refinement is the start).
   planner::PlannerConfig tiny = Config(planner::Mode::kFull);
   tiny.top = 10;
-  tiny.max_simulations = 20;
+  tiny.max_simulations = 3;
   tiny.refine.top = 8;
   client_->Submit(MakeJob("mug-tiny-budget-refine", "mug", tiny));
   std::string failure;
   const auto set = client_->Wait("mug-tiny-budget-refine", &failure);
   ASSERT_TRUE(set) << failure;
-  EXPECT_EQ(set->stats.refined, 8u);
-  EXPECT_LT(set->stats.refinement_simulations, 8u);
+  EXPECT_EQ(set->stats.refined, 1u);
+  EXPECT_EQ(set->stats.refinement_simulations, 0u);
   ExpectEqualsPlan(*set, "mug", tiny);
   // Every worker took work.
   const auto counts = client_->WorkerCounts();
