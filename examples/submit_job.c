@@ -187,7 +187,7 @@ int main(int argc, char** argv) {
   p->refine_top = dtgrasp_msg_DEFAULT_REFINE_TOP; /* 0: no refinement; e.g. 10 to refine the best 10 */
   p->refine_per_grasp = dtgrasp_msg_DEFAULT_REFINE_PER_GRASP;
   p->refine_budget_share = dtgrasp_msg_DEFAULT_REFINE_BUDGET_SHARE;
-  p->refine_algorithm = dtgrasp_msg_REFINE_SBPLX;
+  p->refine_algorithm = dtgrasp_msg_REFINE_COBYLA;
   p->has_aim = false; /* the hand's approach_aim; true and aim in [0, 1] to choose */
   p->aim = 0.0;
   request.stamp_us = now_us();

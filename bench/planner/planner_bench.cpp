@@ -31,7 +31,7 @@
 // gnuplot is installed, a PNG of the two figures next to it (<csv stem>.png).
 //
 // Usage: planner_bench [--quick] [--refine-top K] [--refine-sims N] [--refine-share S]
-//                      [--refine-algorithm sbplx|bobyqa|cobyla|neldermead] [--spacing M]
+//                      [--refine-algorithm cobyla|sbplx|bobyqa|neldermead] [--spacing M]
 //                      [--objects NAME,NAME...] [--ceiling N] [--ceiling-refine P] [csv_path]
 // (--spacing: the tree's candidate spacing, m; --objects: only these objects.)
 //
@@ -84,13 +84,13 @@ constexpr std::size_t kMaxBudget = 1000;
 int g_refine_top = 10;
 std::size_t g_refine_per_grasp = 40;
 double g_refine_share = 0.3;
-std::string g_refine_algorithm = "sbplx";
+std::string g_refine_algorithm = "cobyla";
 // --spacing: the tree's candidate spacing (CandidateConfig::spacing); --objects a,b: only those.
 double g_spacing = planner::CandidateConfig{}.spacing;
 // --ceiling N: part 4, N more random simulations per object pooled with every other one.
 std::size_t g_ceiling = 0;
 // --ceiling-refine P: part 4 also refines the pool's best kCeilingRefined distinct grasps, P
-// simulations each.
+// simulations each (with --refine-algorithm's algorithm).
 std::size_t g_ceiling_refine = 0;
 constexpr std::size_t kCeilingRefined = 20;
 
@@ -691,6 +691,7 @@ int main(int argc, char** argv) {
         planner::RefineConfig rc;
         rc.top = 1;
         rc.per_grasp = g_ceiling_refine;
+        rc.algorithm = planner::ParseRefineAlgorithm(g_refine_algorithm);  // as part 3's
         const planner::PlannerConfig pc = BaseConfig();
         sim::SimData data(model);
         const std::vector<std::size_t> best = DistinctIndices(pool, pool.size());

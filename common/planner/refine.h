@@ -45,7 +45,12 @@ struct RefineConfig {
   /// simulations, shares 0.5, 0.3, 0.2 gave x0.84 / 0.98 / 1.04, x0.90 / 1.00 / 1.04 and
   /// x0.90 / 1.00 / 1.04 (ahead or level on 2, 3, 2 of 11 objects at 100).
   double budget_share = 0.3;
-  RefineAlgorithm algorithm = RefineAlgorithm::kSbplx;
+  /// COBYLA from planner_bench once a search's other grasps were ranked too (MergeRefinements):
+  /// against the better naive sampler at 100 / 300 / 1 000 simulations, x1.03 / 1.06 / 1.08
+  /// against SBPLX's x1.00 / 1.02 / 1.07 (BOBYQA was below COBYLA when measured before the
+  /// small-budget rule of RefineTasks). Its first steps along each variable in turn give
+  /// distinct neighbours of the grasp.
+  RefineAlgorithm algorithm = RefineAlgorithm::kCobyla;
   /// The search's first steps (one unit of each normalised variable), and its bounds
   /// (`bound` units either way): position across and along the approach (m), roll and
   /// tilt (degrees), spread (degrees; only for a hand with a spread range).

@@ -1,7 +1,7 @@
 // dtgrasp plan MESH [--units mm] [--leaves 6] [--mode greedy|full|level=K] [--threshold 0.1]
 //              [--top 10] [--threads N] [--budget N] [--max-candidates N] [--force] [-o DIR]
 //              [--refine K] [--refine-sims N] [--refine-share F]
-//              [--refine-algorithm sbplx|bobyqa|cobyla|neldermead]
+//              [--refine-algorithm cobyla|sbplx|bobyqa|neldermead]
 //              [--env SCENE.bt|.ot] [--object-pose x,y,z,qw,qx,qy,qz] [--table] [--clearance M]
 
 #include <algorithm>

@@ -60,7 +60,7 @@ void AddPlannerOptions(CLI::App* cmd, PlannerOptions* opts) {
       ->check(CLI::Range(0.0, 1.0))
       ->default_val(c.refine_budget_share);
   cmd->add_option("--refine-algorithm", opts->refine_algorithm, "NLopt's local derivative-free algorithm")
-      ->check(CLI::IsMember({"sbplx", "bobyqa", "cobyla", "neldermead"}))
+      ->check(CLI::IsMember({"cobyla", "sbplx", "bobyqa", "neldermead"}))
       ->default_val(opts->refine_algorithm);
 }
 

@@ -24,7 +24,7 @@ struct PlannerOptions {
   std::string units = "m";
   std::string mode = "greedy";
   bool force = false;
-  std::string refine_algorithm = "sbplx";
+  std::string refine_algorithm = "cobyla";
   std::optional<double> aim;  // --aim; unset: the hand's approach_aim
   dtgrasp_msg_PlanParams params = messages::DefaultPlanParams();
 };

@@ -363,7 +363,7 @@ TEST(CliTest, PlanRefineMarksRefinedGraspsThatEvaluateReproduces) {
   archive::GraspPlan plan;
   archive::FromJson(json.str(), &plan);
   EXPECT_EQ(plan.params().refine_top(), 3u);
-  EXPECT_EQ(plan.params().refine_algorithm(), "sbplx");
+  EXPECT_EQ(plan.params().refine_algorithm(), "cobyla");
   EXPECT_EQ(plan.stats().refined(), 3u);
   EXPECT_LE(plan.stats().refinement_simulations(), 36u);
   int refined = 0;
