@@ -548,6 +548,15 @@ std::vector<RefineTask> RefineTasks(const PlanResult& ranked, const PlannerConfi
   return tasks;
 }
 
+namespace {
+
+// The most grasps RunRefineTask keeps of one search.
+std::size_t MostFound(const PlannerConfig& config) {
+  return std::min(static_cast<std::size_t>(std::max(config.top, 0)), kMaxRefinementFound);
+}
+
+}  // namespace
+
 Refinement RunRefineTask(const sim::SimModel& model, sim::SimData& data, const RefineTask& task,
                          const PlannerConfig& config, const std::function<void(const sim::EvalResult&)>& on_simulation) {
   Refinement r = RefineGrasp(task.candidate, task.start, task.budget, config.refine, model.hand(), [&](const Candidate& c) {
@@ -567,7 +576,7 @@ Refinement RunRefineTask(const sim::SimModel& model, sim::SimData& data, const R
   // The distinct ones of the search's grasps, best first (leader clustering): each kept
   // unless within the tolerances of one kept before, or of the start without a higher ε;
   // at most as many as are reported.
-  const std::size_t most = std::min(static_cast<std::size_t>(std::max(config.top, 0)), kMaxRefinementFound);
+  const std::size_t most = MostFound(config);
   const GraspPose start{task.start.X_OH, task.start.joint_values};
   std::vector<GraspPose> poses;
   std::vector<SearchGrasp> kept;
@@ -593,7 +602,7 @@ std::optional<std::string> RefinementProblem(const RefineTask& task, const Refin
   if (refinement.simulations > task.budget) {
     return "spent " + std::to_string(refinement.simulations) + " simulations of a budget of " + std::to_string(task.budget);
   }
-  const std::size_t most = std::min(static_cast<std::size_t>(std::max(config.top, 0)), kMaxRefinementFound);
+  const std::size_t most = MostFound(config);
   if (refinement.found.size() > refinement.simulations) {
     return "found " + std::to_string(refinement.found.size()) + " grasps in " + std::to_string(refinement.simulations) +
            " simulations";
@@ -621,9 +630,10 @@ void MergeRefinements(PlanResult& ranked, const std::vector<RefineTask>& tasks, 
                                 std::to_string(tasks.size()) + " tasks");
   }
   if (tasks.empty()) return;
-  // A search's grasp that came to the same grasp as another reported one (not its origin)
-  // or as a search's grasp already taken would make two distinct grasps one when ranked
-  // again, and the list could lose one of them: it is not taken (its origin stays).
+  // A search's grasp that came to the same grasp as a reported one or as a search's grasp
+  // already taken would make two distinct grasps one when ranked again, and the list
+  // could lose one of them: it is not taken. (Only a task's improvement may land on the
+  // task's own grasp, which it replaces; see below.)
   std::vector<GraspPose> kept;
   for (const Grasp& g : ranked.grasps) kept.push_back({g.result.X_OH, g.result.joint_values});
   std::vector<Evaluation> evaluations = std::move(ranked.evaluations);
@@ -647,8 +657,9 @@ void MergeRefinements(PlanResult& ranked, const std::vector<RefineTask>& tasks, 
   const std::size_t reported = kept.size();
   for (const Entry& e : entries) {
     const Refinement& r = refined[e.task];
-    const SearchGrasp g = e.k == kImprovement ? SearchGrasp{r.candidate, r.result} : r.found[e.k];
-    const GraspPose pose{g.result.X_OH, g.result.joint_values};
+    const Candidate& candidate = e.k == kImprovement ? r.candidate : r.found[e.k].candidate;
+    const sim::EvalResult& result = e.k == kImprovement ? r.result : r.found[e.k].result;
+    const GraspPose pose{result.X_OH, result.joint_values};
     // Only the task's improvement may take its origin's place: another grasp of the
     // search near the origin would free the origin's cluster, whose members could then
     // take reported grasps in.
@@ -660,8 +671,8 @@ void MergeRefinements(PlanResult& ranked, const std::vector<RefineTask>& tasks, 
     if (duplicates) continue;
     kept.push_back(pose);
     if (improvement) ++stats.refined_improved;
-    stats.best_epsilon = std::max(stats.best_epsilon, g.result.epsilon);
-    evaluations.push_back({g.candidate, g.result});
+    stats.best_epsilon = std::max(stats.best_epsilon, result.epsilon);
+    evaluations.push_back({candidate, result});
   }
   ranked = RankAndCluster(std::move(evaluations), std::move(stats), config);
 }

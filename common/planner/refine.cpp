@@ -123,7 +123,6 @@ struct Search {
   Refinement best;
   double best_score;
   std::exception_ptr error;
-  std::vector<SearchGrasp> found = {};  // force closure, in the order simulated
 
   double operator()(const std::vector<double>& x) {
     bool zero = true;
@@ -142,7 +141,7 @@ struct Search {
       throw nlopt::forced_stop();
     }
     const double s = Score(r);
-    if (s < kNotForceClosure) found.push_back({c, r});
+    if (s < kNotForceClosure) best.found.push_back({c, r});  // in the order simulated; sorted at the end
     if (s < best_score) {  // strictly better: the first of equals stays
       best_score = s;
       best.improved = true;
@@ -198,7 +197,6 @@ Refinement RefineGrasp(const Candidate& from, const sim::EvalResult& start, std:
   }
   if (search.error) std::rethrow_exception(search.error);
   search.best.simulations = search.simulations;
-  search.best.found = std::move(search.found);
   std::stable_sort(search.best.found.begin(), search.best.found.end(),
                    [](const SearchGrasp& a, const SearchGrasp& b) { return a.result.epsilon > b.result.epsilon; });
   return search.best;
